@@ -1,0 +1,1 @@
+//! Directed Tabu Search (Hedar & Fukushima 2006) as an ask/tell state machine.

@@ -1,0 +1,392 @@
+//! The hydraulic engine mount (HEM) with inertia track, decoupler and bell plate:
+//! seed paper eqs. (1)–(9), after Geisberger, Khajepour & Golnaraghi (2002) with the
+//! bell plate of Ohadi & Fakhari.
+//!
+//! Sign convention: `x_e` (m) is the displacement of the mount's upper end *into*
+//! the mount (compression positive), so that `ẋ_e > 0` pumps fluid into the upper
+//! chamber as in eq. (2). Pressures are gauge pressures about the static
+//! equilibrium (Pa), flows are volume flows (m³/s), `x_d` is the decoupler disc
+//! displacement (m) with `ẋ_d = Q_d / A_d`.
+//!
+//! The fluid state is `[P_b, P_1, P_2, Q_b, Q_i, Q_d, X_d]` (indices [`P_B`] …
+//! [`X_D`]). With the bell plate disabled, `P_b` and `Q_b` stay zero and the model
+//! is the classical inertia-track-and-decoupler mount.
+
+use crate::error::ParamError;
+use crate::linalg::at;
+use crate::real::Real;
+
+/// Number of fluid states of one mount.
+pub const HEM_STATES: usize = 7;
+/// Index of the bell-chamber pressure `P_b` (Pa).
+pub const P_B: usize = 0;
+/// Index of the upper-chamber pressure `P_1` (Pa).
+pub const P_1: usize = 1;
+/// Index of the lower-chamber pressure `P_2` (Pa).
+pub const P_2: usize = 2;
+/// Index of the bell-passage flow `Q_b` (m³/s).
+pub const Q_B: usize = 3;
+/// Index of the inertia-track flow `Q_i` (m³/s).
+pub const Q_I: usize = 4;
+/// Index of the decoupler flow `Q_d` (m³/s).
+pub const Q_D: usize = 5;
+/// Index of the decoupler displacement `X_d` (m).
+pub const X_D: usize = 6;
+
+/// Names of the fluid states, for error messages.
+pub const HEM_STATE_NAMES: [&str; HEM_STATES] = ["p_b", "p_1", "p_2", "q_b", "q_i", "q_d", "x_d"];
+
+/// How the decoupler is modelled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum Decoupler {
+    /// Eqs. (5) and (8) as published: end-stop resistance and switching area.
+    Nonlinear,
+    /// Disc held at its seat: `Q_d ≡ 0`, `A_d-fnc = 0` (the large-amplitude limit).
+    Locked,
+    /// Disc floating freely and linearly: no end-stop term, `A_d-fnc = A_d`.
+    Free,
+}
+
+/// Raw mount parameters as given (SI units). Turn them into [`HemParams`] with
+/// [`HemParams::new`], which validates every field.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HemRaw<R: Real> {
+    /// Rubber stiffness K_r (N/m).
+    pub k_r: R,
+    /// Rubber damping C_r (N·s/m).
+    pub c_r: R,
+    /// Mount area A_m (m²), eqs. (1), (2), (7), (9).
+    pub a_m: R,
+    /// Effective pumping area A_p (m²).
+    pub a_p: R,
+    /// Bell-plate area A_b (m²).
+    pub a_b: R,
+    /// Decoupler area A_d (m²).
+    pub a_d: R,
+    /// Upper-chamber compliance C_1 (m⁵/N).
+    pub c_1: R,
+    /// Lower-chamber compliance C_2 (m⁵/N).
+    pub c_2: R,
+    /// Bell-chamber compliance C_b (m⁵/N).
+    pub c_b: R,
+    /// Inertia-track inertia I_i (kg/m⁴).
+    pub i_i: R,
+    /// Inertia-track laminar resistance R_i (N·s/m⁵).
+    pub r_i: R,
+    /// Inertia-track turbulent resistance R'_i (N·s²/m⁸).
+    pub r_i_turb: R,
+    /// Decoupler inertia I_d (kg/m⁴).
+    pub i_d: R,
+    /// Decoupler laminar resistance R_d (N·s/m⁵).
+    pub r_d: R,
+    /// Decoupler turbulent resistance R'_d (N·s²/m⁸).
+    pub r_d_turb: R,
+    /// Bell-passage inertia I_b (kg/m⁴).
+    pub i_b: R,
+    /// Bell-passage laminar resistance R_b (N·s/m⁵).
+    pub r_b: R,
+    /// Bell-passage turbulent resistance R'_b (N·s²/m⁸).
+    pub r_b_turb: R,
+    /// Decoupler free travel X_d-max (m, each way).
+    pub x_dmax: R,
+    /// End-stop resistance scale R_0 (N·s/m⁵), eq. (5).
+    pub r_0: R,
+    /// End-stop displacement scale X_0 (m), eq. (5).
+    pub x_0: R,
+    /// End-stop flow scale Q_0 (m³/s), eq. (5).
+    pub q_0: R,
+    /// Switching pressure scale P_0 (Pa), eq. (8).
+    pub p_0: R,
+    /// Switching smoothing width X_1 (m), eq. (8).
+    pub x_1: R,
+    /// Whether the bell plate is fitted.
+    pub bell: bool,
+    /// Decoupler model.
+    pub decoupler: Decoupler,
+}
+
+/// Validated mount parameters: a `HemParams` that exists is physically valid.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HemParams<R: Real> {
+    raw: HemRaw<R>,
+}
+
+/// The largest exponent the end-stop term of eq. (5) may reach; beyond it the term
+/// is held (e^60 ≈ 1.1e26 keeps `R_0·e^x·Q_d` finite in f32 and f64).
+pub const END_STOP_EXPONENT_CAP: f64 = 60.0;
+
+impl<R: Real> HemParams<R> {
+    /// Validate raw parameters. The error names the first offending field
+    /// (`hem.<field>`) and its allowed range.
+    pub fn new(raw: HemRaw<R>) -> Result<Self, ParamError> {
+        let f = |x: R| x.to_f64();
+        let pos = |name: &'static str, x: R, hi: f64| ParamError::check(name, f(x), 0.0, hi, true);
+        let nonneg =
+            |name: &'static str, x: R, hi: f64| ParamError::check(name, f(x), 0.0, hi, false);
+        pos("hem.k_r", raw.k_r, 1e9)?;
+        nonneg("hem.c_r", raw.c_r, 1e7)?;
+        pos("hem.a_m", raw.a_m, 1.0)?;
+        pos("hem.a_p", raw.a_p, 1.0)?;
+        nonneg("hem.a_b", raw.a_b, 1.0)?;
+        pos("hem.a_d", raw.a_d, 1.0)?;
+        pos("hem.c_1", raw.c_1, 1e-3)?;
+        pos("hem.c_2", raw.c_2, 1e-3)?;
+        pos("hem.c_b", raw.c_b, 1e-3)?;
+        pos("hem.i_i", raw.i_i, 1e12)?;
+        nonneg("hem.r_i", raw.r_i, 1e14)?;
+        nonneg("hem.r_i_turb", raw.r_i_turb, 1e18)?;
+        pos("hem.i_d", raw.i_d, 1e12)?;
+        nonneg("hem.r_d", raw.r_d, 1e14)?;
+        nonneg("hem.r_d_turb", raw.r_d_turb, 1e18)?;
+        pos("hem.i_b", raw.i_b, 1e12)?;
+        nonneg("hem.r_b", raw.r_b, 1e14)?;
+        nonneg("hem.r_b_turb", raw.r_b_turb, 1e18)?;
+        pos("hem.x_dmax", raw.x_dmax, 0.1)?;
+        nonneg("hem.r_0", raw.r_0, 1e16)?;
+        pos("hem.x_0", raw.x_0, 0.1)?;
+        pos("hem.q_0", raw.q_0, 1.0)?;
+        pos("hem.p_0", raw.p_0, 1e9)?;
+        pos("hem.x_1", raw.x_1, 0.1)?;
+        if raw.bell {
+            // The upper end must pump into the upper chamber: A_m − A_b > 0, and into
+            // the bell chamber no negative volume: A_p − (A_m − A_b) ≥ 0.
+            let am = f(raw.a_m);
+            let lo = (am - f(raw.a_p)).max(0.0);
+            let ab = f(raw.a_b);
+            if !(ab >= lo && ab < am) {
+                return Err(ParamError {
+                    field: "hem.a_b",
+                    value: ab,
+                    min: lo,
+                    max: am,
+                    min_exclusive: false,
+                });
+            }
+        } else {
+            ParamError::check("hem.a_m", f(raw.a_m), f(raw.a_d), 1.0, true)?;
+        }
+        Ok(HemParams { raw })
+    }
+
+    /// The validated values.
+    pub fn raw(&self) -> &HemRaw<R> {
+        &self.raw
+    }
+
+    /// Area pumping into the upper chamber, `A_m − A_b` (m²) (eq. (2)); `A_m` with
+    /// the bell plate disabled.
+    pub fn upper_pumping_area(&self) -> R {
+        if self.raw.bell {
+            self.raw.a_m - self.raw.a_b
+        } else {
+            self.raw.a_m
+        }
+    }
+
+    /// Area pumping into the bell chamber, `A_p − (A_m − A_b)` (m²) (eqs. (1), (9)).
+    pub fn bell_pumping_area(&self) -> R {
+        if self.raw.bell {
+            self.raw.a_p - (self.raw.a_m - self.raw.a_b)
+        } else {
+            R::ZERO
+        }
+    }
+
+    /// End-stop resistance `R_0·exp((X_d/X_0)·atan(Q_d/Q_0))` of eq. (5) (N·s/m⁵).
+    pub fn end_stop_resistance(&self, x_d: R, q_d: R) -> R {
+        let p = &self.raw;
+        let expo = (x_d / p.x_0) * (q_d / p.q_0).atan();
+        let expo = R::min_of(expo, R::of(END_STOP_EXPONENT_CAP));
+        p.r_0 * expo.exp()
+    }
+
+    /// Equivalent decoupler area `A_d-fnc` of eq. (8) (m²).
+    pub fn a_d_fnc(&self, s: &[R; HEM_STATES]) -> R {
+        let p = &self.raw;
+        match p.decoupler {
+            Decoupler::Locked => R::ZERO,
+            Decoupler::Free => p.a_d,
+            Decoupler::Nonlinear => {
+                let dp = at(s, P_1) - at(s, P_2);
+                let two_over_pi = R::of(2.0) / R::PI;
+                let arg = (two_over_pi * at(s, X_D) * (dp / p.p_0).atan() - p.x_dmax) / p.x_1;
+                p.a_d / R::PI * (R::PI * R::of(0.5) - arg.atan())
+            }
+        }
+    }
+
+    /// Time derivatives of the fluid state, eqs. (1)–(6), for an upper-end velocity
+    /// `xe_dot` (m/s).
+    pub fn fluid_derivatives(&self, s: &[R; HEM_STATES], xe_dot: R, ds: &mut [R; HEM_STATES]) {
+        let p = &self.raw;
+        let (p_b, p_1, p_2) = (at(s, P_B), at(s, P_1), at(s, P_2));
+        let (q_b, q_i, q_d, x_d) = (at(s, Q_B), at(s, Q_I), at(s, Q_D), at(s, X_D));
+        let (q_b, p_b) = if p.bell { (q_b, p_b) } else { (R::ZERO, R::ZERO) };
+        // (4) inertia track
+        let dq_i = (p_1 - p_2 - (p.r_i + p.r_i_turb * q_i.abs()) * q_i) / p.i_i;
+        // (5) decoupler
+        let (dq_d, dx_d) = match p.decoupler {
+            Decoupler::Locked => (R::ZERO, R::ZERO),
+            Decoupler::Free => ((p_1 - p_2 - p.r_d * q_d) / p.i_d, q_d / p.a_d),
+            Decoupler::Nonlinear => {
+                let r = p.r_d + p.r_d_turb * q_d.abs() + self.end_stop_resistance(x_d, q_d);
+                ((p_1 - p_2 - r * q_d) / p.i_d, q_d / p.a_d)
+            }
+        };
+        let q_d = if p.decoupler == Decoupler::Locked {
+            R::ZERO
+        } else {
+            q_d
+        };
+        // (6) bell passage, relative flow through the gap Q_b + A_b ẋ_e
+        let (dp_b, dq_b) = if p.bell {
+            let q_rel = q_b + p.a_b * xe_dot;
+            let dq_b = (p_1 - p_b - (p.r_b + p.r_b_turb * q_rel.abs()) * q_rel) / p.i_b;
+            // (1) bell chamber
+            let dp_b = (q_b + self.bell_pumping_area() * xe_dot) / p.c_b;
+            (dp_b, dq_b)
+        } else {
+            (R::ZERO, R::ZERO)
+        };
+        // (2) upper chamber, (3) lower chamber
+        let dp_1 = (self.upper_pumping_area() * xe_dot - q_b - q_i - q_d) / p.c_1;
+        let dp_2 = (q_i + q_d) / p.c_2;
+        *ds = [dp_b, dp_1, dp_2, dq_b, dq_i, dq_d, dx_d];
+    }
+
+    /// Rubber force `C_r ẋ_e + K_r x_e` (N), common to eqs. (7) and (9).
+    pub fn rubber_force(&self, xe: R, xe_dot: R) -> R {
+        self.raw.c_r * xe_dot + self.raw.k_r * xe
+    }
+
+    /// Fluid part of the force transmitted to the base, eq. (7) without the rubber
+    /// terms (N).
+    pub fn fluid_transmitted_force(&self, s: &[R; HEM_STATES]) -> R {
+        let p = &self.raw;
+        let (p_1, p_2, q_d) = (at(s, P_1), at(s, P_2), at(s, Q_D));
+        let p_b = if p.bell { at(s, P_B) } else { R::ZERO };
+        let q_d = if p.decoupler == Decoupler::Locked {
+            R::ZERO
+        } else {
+            q_d
+        };
+        (p.a_m - self.a_d_fnc(s)) * (p_1 - p_2)
+            + p.a_m * p_2
+            + p.a_d * (p.r_d + p.r_d_turb * q_d.abs()) * q_d
+            - (p.a_m - p.a_p) * p_b
+    }
+
+    /// Force transmitted to the base, eq. (7) (N, along the compression direction).
+    pub fn transmitted_force(&self, s: &[R; HEM_STATES], xe: R, xe_dot: R) -> R {
+        self.rubber_force(xe, xe_dot) + self.fluid_transmitted_force(s)
+    }
+
+    /// Fluid part of the force on the upper end, eq. (9) without the rubber terms (N).
+    pub fn fluid_upper_force(&self, s: &[R; HEM_STATES]) -> R {
+        let p_b = if self.raw.bell { at(s, P_B) } else { R::ZERO };
+        self.upper_pumping_area() * at(s, P_1) + self.bell_pumping_area() * p_b
+    }
+
+    /// Force with which the mount resists the motion of its upper end, eq. (9) (N).
+    pub fn upper_force(&self, s: &[R; HEM_STATES], xe: R, xe_dot: R) -> R {
+        self.rubber_force(xe, xe_dot) + self.fluid_upper_force(s)
+    }
+
+    /// Absolute tolerances of the fluid states for an expected stroke `x_ref` (m):
+    /// scales of pressure, flow and disc travel that stroke produces, times `frac`.
+    pub fn fluid_atol(&self, x_ref: R, frac: R) -> [R; HEM_STATES] {
+        let p = &self.raw;
+        let pressure = p.a_p * x_ref / p.c_1; // ≈ k_m x / A_p
+        let flow = p.a_p * x_ref * R::of(2.0 * 3.141_592_653_589_793 * 50.0);
+        [
+            pressure * frac,
+            pressure * frac,
+            pressure * frac,
+            flow * frac,
+            flow * frac,
+            flow * frac,
+            p.x_dmax * frac,
+        ]
+    }
+
+    /// A copy with the five design variables of the paper scaled by `ratios`
+    /// `[K_r, C_1, I_i, R_i, C_b]` (each validated to lie in `[0.5, 2]`).
+    pub fn with_design(&self, ratios: &DesignRatios<R>) -> Result<Self, ParamError> {
+        let mut raw = self.raw;
+        let r = ratios.values();
+        raw.k_r *= at(&r, 0);
+        raw.c_1 *= at(&r, 1);
+        raw.i_i *= at(&r, 2);
+        raw.r_i *= at(&r, 3);
+        raw.c_b *= at(&r, 4);
+        HemParams::new(raw)
+    }
+}
+
+/// Number of design variables (K_r, C_1, I_i, R_i, C_b).
+pub const N_DESIGN: usize = 5;
+/// Names of the design variables in configuration and messages.
+pub const DESIGN_NAMES: [&str; N_DESIGN] = ["K_r", "C_1", "I_i", "R_i", "C_b"];
+/// Smallest design ratio.
+pub const RATIO_MIN: f64 = 0.5;
+/// Largest design ratio.
+pub const RATIO_MAX: f64 = 2.0;
+
+/// Ratios of K_r, C_1, I_i, R_i, C_b to their baseline values, each in `[0.5, 2]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct DesignRatios<R: Real>([R; N_DESIGN]);
+
+impl<R: Real> DesignRatios<R> {
+    /// The baseline design (all ratios 1).
+    pub fn baseline() -> Self {
+        DesignRatios([R::ONE; N_DESIGN])
+    }
+    /// Validate ratios; the error names the design variable and the range [0.5, 2].
+    pub fn new(values: [R; N_DESIGN]) -> Result<Self, ParamError> {
+        for (name, v) in DESIGN_NAMES.iter().zip(values.iter()) {
+            ParamError::check(name, v.to_f64(), RATIO_MIN, RATIO_MAX, false)?;
+        }
+        Ok(DesignRatios(values))
+    }
+    /// The ratios.
+    pub fn values(&self) -> [R; N_DESIGN] {
+        self.0
+    }
+}
+
+/// A mount on a shaker: the upper end driven with `x_e = X·sin(ωt)`, base fixed.
+/// The system for dynamic-stiffness measurements (seed Fig. 2 test set-up).
+#[derive(Debug, Clone, Copy)]
+pub struct Shaker<R: Real> {
+    /// The mount.
+    pub hem: HemParams<R>,
+    /// Displacement amplitude X (m).
+    pub amplitude: R,
+    /// Angular frequency ω (rad/s).
+    pub omega: R,
+}
+
+impl<R: Real> Shaker<R> {
+    /// Imposed displacement and velocity at time `t`.
+    pub fn input(&self, t: R) -> (R, R) {
+        let wt = self.omega * t;
+        (
+            self.amplitude * wt.sin(),
+            self.amplitude * self.omega * wt.cos(),
+        )
+    }
+    /// Force transmitted to the fixed base at `(t, s)` (N).
+    pub fn transmitted_force(&self, t: R, s: &[R; HEM_STATES]) -> R {
+        let (x, v) = self.input(t);
+        self.hem.transmitted_force(s, x, v)
+    }
+}
+
+impl<R: Real> crate::ode::System<R, HEM_STATES> for Shaker<R> {
+    fn rhs(&self, t: R, y: &[R; HEM_STATES], dydt: &mut [R; HEM_STATES]) {
+        let (_, v) = self.input(t);
+        self.hem.fluid_derivatives(y, v, dydt);
+    }
+}

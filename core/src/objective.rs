@@ -1,0 +1,243 @@
+//! Streaming, buffer-free objectives.
+//!
+//! [`BandLimitedMeanSquare`]: the output signal, sampled on a uniform grid, passes a
+//! second-order Butterworth low-pass (bilinear transform with pre-warping at the
+//! cut-off, 200 Hz by default) and its square is averaged over a time window:
+//!
+//! ```text
+//! J = (1/M) · Σ_{k : t_a ≤ t_k ≤ t_b} y_f(t_k)²
+//! ```
+//!
+//! [`simulate_sampled`] drives any [`Model`] with any [`Integrator`] from sample to
+//! sample and hands each sample to a callback, so objectives and time series use
+//! one loop.
+
+use crate::error::{OdeError, ParamError};
+use crate::ode::{Integrator, System};
+use crate::real::Real;
+
+/// A second-order low-pass section (transposed direct form II).
+#[derive(Debug, Clone, Copy)]
+pub struct Biquad<R: Real> {
+    b0: R,
+    b1: R,
+    b2: R,
+    a1: R,
+    a2: R,
+    z1: R,
+    z2: R,
+}
+
+impl<R: Real> Biquad<R> {
+    /// Butterworth low-pass with cut-off `fc` (Hz) at sample rate `fs` (Hz).
+    pub fn butterworth_lowpass(fc: R, fs: R) -> Self {
+        let k = (R::PI * fc / fs).sin() / (R::PI * fc / fs).cos();
+        let s2 = R::of(2.0).sqrt();
+        let norm = R::ONE / (R::ONE + s2 * k + k * k);
+        let b0 = k * k * norm;
+        Biquad {
+            b0,
+            b1: R::of(2.0) * b0,
+            b2: b0,
+            a1: R::of(2.0) * (k * k - R::ONE) * norm,
+            a2: (R::ONE - s2 * k + k * k) * norm,
+            z1: R::ZERO,
+            z2: R::ZERO,
+        }
+    }
+    /// Filter one sample.
+    pub fn push(&mut self, x: R) -> R {
+        let y = self.b0 * x + self.z1;
+        self.z1 = self.b1 * x - self.a1 * y + self.z2;
+        self.z2 = self.b2 * x - self.a2 * y;
+        y
+    }
+}
+
+/// Where and how a signal is sampled and averaged.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Window<R: Real> {
+    /// Sample rate of the output signal (Hz).
+    pub sample_rate_hz: R,
+    /// Low-pass cut-off (Hz); the band of the objective is 0 … cutoff.
+    pub cutoff_hz: R,
+    /// Start of the averaging window (s).
+    pub t_start: R,
+    /// End of the simulation and of the averaging window (s).
+    pub t_end: R,
+}
+
+impl<R: Real> Window<R> {
+    /// Validate: the cut-off must lie below the Nyquist frequency, the window must
+    /// not be empty.
+    pub fn new(sample_rate_hz: R, cutoff_hz: R, t_start: R, t_end: R) -> Result<Self, ParamError> {
+        let fs = sample_rate_hz.to_f64();
+        ParamError::check("objective.sample_rate_hz", fs, 0.0, 1e7, true)?;
+        ParamError::check("objective.cutoff_hz", cutoff_hz.to_f64(), 0.0, 0.45 * fs, true)?;
+        ParamError::check("objective.t_end", t_end.to_f64(), 0.0, 3600.0, true)?;
+        ParamError::check(
+            "objective.t_start",
+            t_start.to_f64(),
+            0.0,
+            t_end.to_f64() - 1.0 / fs,
+            false,
+        )?;
+        Ok(Window {
+            sample_rate_hz,
+            cutoff_hz,
+            t_start,
+            t_end,
+        })
+    }
+    /// Number of sample intervals from 0 to `t_end`.
+    pub fn n_samples(&self) -> u64 {
+        let n = (self.t_end * self.sample_rate_hz).to_f64();
+        if n.is_finite() && n > 0.0 {
+            (n + 0.5) as u64
+        } else {
+            0
+        }
+    }
+}
+
+/// Streaming band-limited mean square.
+#[derive(Debug, Clone, Copy)]
+pub struct BandLimitedMeanSquare<R: Real> {
+    filter: Biquad<R>,
+    t_start: R,
+    sum: R,
+    count: u64,
+    peak: R,
+}
+
+impl<R: Real> BandLimitedMeanSquare<R> {
+    /// A fresh accumulator for `window`.
+    pub fn new(window: &Window<R>) -> Self {
+        BandLimitedMeanSquare {
+            filter: Biquad::butterworth_lowpass(window.cutoff_hz, window.sample_rate_hz),
+            t_start: window.t_start,
+            sum: R::ZERO,
+            count: 0,
+            peak: R::ZERO,
+        }
+    }
+    /// Take the sample `x` at time `t`; returns the filtered value.
+    pub fn push(&mut self, t: R, x: R) -> R {
+        let y = self.filter.push(x);
+        if t >= self.t_start {
+            self.sum += y * y;
+            self.count += 1;
+            self.peak = R::max_of(self.peak, y.abs());
+        }
+        y
+    }
+    /// The mean square so far (units of the signal squared).
+    pub fn mean_square(&self) -> R {
+        if self.count == 0 {
+            R::ZERO
+        } else {
+            self.sum / R::of(self.count as f64)
+        }
+    }
+    /// The largest filtered magnitude in the window.
+    pub fn peak(&self) -> R {
+        self.peak
+    }
+    /// Samples averaged.
+    pub fn count(&self) -> u64 {
+        self.count
+    }
+}
+
+/// A simulated system with an initial state and a scalar output signal.
+pub trait Model<R: Real, const N: usize>: System<R, N> {
+    /// The state at `t = 0`.
+    fn initial_state(&self) -> [R; N] {
+        [R::ZERO; N]
+    }
+    /// The output signal (the objective's signal) at `(t, y)`.
+    fn output(&self, t: R, y: &[R; N]) -> R;
+}
+
+/// Integrate `model` from `t = 0` to `window.t_end`, calling `on_sample(t, y)` at
+/// every sample time (including `t = 0`).
+pub fn simulate_sampled<R, M, I, F, const N: usize>(
+    model: &M,
+    integrator: &mut I,
+    window: &Window<R>,
+    mut on_sample: F,
+) -> Result<[R; N], OdeError>
+where
+    R: Real,
+    M: Model<R, N>,
+    I: Integrator<R, N>,
+    F: FnMut(R, &[R; N]),
+{
+    let mut y = model.initial_state();
+    let mut t = R::ZERO;
+    let n = window.n_samples();
+    let dt = R::ONE / window.sample_rate_hz;
+    on_sample(t, &y);
+    for k in 1..=n {
+        let t_next = R::of(k as f64) * dt;
+        integrator.advance(model, &mut t, &mut y, t_next)?;
+        on_sample(t, &y);
+    }
+    Ok(y)
+}
+
+/// The band-limited mean square of `model`'s output over `window`.
+pub fn band_limited_mean_square<R, M, I, const N: usize>(
+    model: &M,
+    integrator: &mut I,
+    window: &Window<R>,
+) -> Result<BandLimitedMeanSquare<R>, OdeError>
+where
+    R: Real,
+    M: Model<R, N>,
+    I: Integrator<R, N>,
+{
+    let mut acc = BandLimitedMeanSquare::new(window);
+    simulate_sampled(model, integrator, window, |t, y| {
+        acc.push(t, model.output(t, y));
+    })?;
+    Ok(acc)
+}
+
+/// Improvement of `j` over the baseline `j0`, `100·(J0 − J)/J0` (%).
+pub fn improvement_percent<R: Real>(j0: R, j: R) -> R {
+    R::of(100.0) * (j0 - j) / j0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn butterworth_passes_dc_and_halves_power_at_the_cutoff() {
+        let fs = 2000.0f64;
+        let fc = 200.0;
+        for (f, expect) in [(20.0, 1.0), (200.0, 0.5)] {
+            let mut b = Biquad::butterworth_lowpass(fc, fs);
+            let mut p = 0.0;
+            let mut n = 0;
+            for k in 0..20_000 {
+                let t = f64::from(k) / fs;
+                let y = b.push((2.0 * core::f64::consts::PI * f * t).sin());
+                if k >= 10_000 {
+                    p += y * y;
+                    n += 1;
+                }
+            }
+            let gain2 = 2.0 * p / f64::from(n);
+            assert!((gain2 - expect).abs() < 0.01, "f = {f}: |H|² = {gain2}");
+        }
+    }
+
+    #[test]
+    fn window_rejects_a_cutoff_above_nyquist() {
+        let e = Window::<f64>::new(400.0, 200.0, 0.0, 1.0).unwrap_err();
+        assert_eq!(e.field, "objective.cutoff_hz");
+    }
+}

@@ -1,0 +1,1 @@
+//! Classical global-optimization test functions.

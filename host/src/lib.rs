@@ -1,0 +1,11 @@
+//! # hemopt
+//!
+//! The host side of hemopt: vehicle models No. 1 and No. 2, the V-4 engine
+//! excitation, configuration, the Directed Tabu Search driver, the paper's studies
+//! and reports. The mount, integrators, model No. 3 and the optimizer's state
+//! machine live in [`hemopt_core`].
+
+pub mod dts_driver;
+pub mod dtsbench;
+pub mod engine;
+pub mod vehicle;

@@ -1,0 +1,1 @@
+//! Vehicle models No. 1 and No. 2.
