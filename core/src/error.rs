@@ -44,11 +44,23 @@ impl ParamError {
 impl core::fmt::Display for ParamError {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         let open = if self.min_exclusive { "(" } else { "[" };
-        write!(
-            f,
-            "{} = {} is out of range: allowed {}{:e}, {:e}]",
-            self.field, self.value, open, self.min, self.max
-        )
+        write!(f, "{} = ", self.field)?;
+        write_num(f, self.value)?;
+        write!(f, " is out of range: allowed {open}")?;
+        write_num(f, self.min)?;
+        write!(f, ", ")?;
+        write_num(f, self.max)?;
+        write!(f, "]")
+    }
+}
+
+/// Plain notation for ordinary magnitudes, scientific notation for the rest.
+fn write_num(f: &mut core::fmt::Formatter<'_>, x: f64) -> core::fmt::Result {
+    let a = if x < 0.0 { -x } else { x };
+    if x == 0.0 || !x.is_finite() || (1e-3..1e5).contains(&a) {
+        write!(f, "{x}")
+    } else {
+        write!(f, "{x:e}")
     }
 }
 
@@ -109,3 +121,6 @@ impl core::fmt::Display for OdeError {
         }
     }
 }
+
+impl core::error::Error for ParamError {}
+impl core::error::Error for OdeError {}

@@ -152,7 +152,8 @@ impl<R: Real> HemParams<R> {
             // The upper end must pump into the upper chamber: A_m − A_b > 0, and into
             // the bell chamber no negative volume: A_p − (A_m − A_b) ≥ 0.
             let am = f(raw.a_m);
-            let lo = (am - f(raw.a_p)).max(0.0);
+            // A relative slack of 1e-12 absorbs the rounding of A_m − A_p.
+            let lo = (am - f(raw.a_p) - 1e-12 * am).max(0.0);
             let ab = f(raw.a_b);
             if !(ab >= lo && ab < am) {
                 return Err(ParamError {

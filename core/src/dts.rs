@@ -1,1 +1,0 @@
-//! Directed Tabu Search (Hedar & Fukushima 2006) as an ask/tell state machine.

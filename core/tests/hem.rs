@@ -1,0 +1,207 @@
+//! The mount: validation, the bell-plate-off reduction, physical sanity.
+
+use hemopt_core::hem::{
+    Decoupler, DesignRatios, HemParams, HemRaw, Shaker, HEM_STATES, P_1, P_2, Q_D, Q_I, X_D,
+};
+use hemopt_core::ode::{Dopri5, Integrator, System, Tolerances};
+
+fn raw() -> HemRaw<f64> {
+    HemRaw {
+        k_r: 512.95e3,
+        c_r: 198.0,
+        a_m: 3e-3,
+        a_p: 3e-3,
+        a_b: 1.59e-3,
+        a_d: 1e-3,
+        c_1: 2.06e-11,
+        c_2: 2e-9,
+        c_b: 1e-12,
+        i_i: 6.98e6,
+        r_i: 1.5e8,
+        r_i_turb: 8e11,
+        i_d: 5e4,
+        r_d: 2e7,
+        r_d_turb: 5e9,
+        i_b: 2.3e4,
+        r_b: 1e6,
+        r_b_turb: 4e10,
+        x_dmax: 5e-4,
+        r_0: 1e-3,
+        x_0: 2.5e-5,
+        q_0: 1e-9,
+        p_0: 1e3,
+        x_1: 5e-6,
+        bell: true,
+        decoupler: Decoupler::Nonlinear,
+    }
+}
+
+/// The classical inertia-track + decoupler mount (Geisberger et al. 2002), written
+/// here independently of `hem.rs`: state [P_1, P_2, Q_i, Q_d, X_d].
+struct Classical {
+    p: HemRaw<f64>,
+    amp: f64,
+    w: f64,
+}
+impl Classical {
+    fn xe(&self, t: f64) -> (f64, f64) {
+        (
+            self.amp * (self.w * t).sin(),
+            self.amp * self.w * (self.w * t).cos(),
+        )
+    }
+    fn force(&self, t: f64, s: &[f64; 5]) -> f64 {
+        let p = &self.p;
+        let (x, v) = self.xe(t);
+        let dp = s[0] - s[1];
+        let arg = ((2.0 / std::f64::consts::PI) * s[4] * (dp / p.p_0).atan() - p.x_dmax) / p.x_1;
+        let a_dfnc = p.a_d / std::f64::consts::PI * (std::f64::consts::FRAC_PI_2 - arg.atan());
+        p.c_r * v + p.k_r * x + (p.a_p - a_dfnc) * dp + p.a_p * s[1]
+            + p.a_d * (p.r_d + p.r_d_turb * s[3].abs()) * s[3]
+    }
+}
+impl System<f64, 5> for Classical {
+    fn rhs(&self, t: f64, s: &[f64; 5], d: &mut [f64; 5]) {
+        let p = &self.p;
+        let (_, v) = self.xe(t);
+        let (p1, p2, qi, qd, xd) = (s[0], s[1], s[2], s[3], s[4]);
+        let stop = p.r_0 * ((xd / p.x_0) * (qd / p.q_0).atan()).exp();
+        d[0] = (p.a_p * v - qi - qd) / p.c_1;
+        d[1] = (qi + qd) / p.c_2;
+        d[2] = (p1 - p2 - (p.r_i + p.r_i_turb * qi.abs()) * qi) / p.i_i;
+        d[3] = (p1 - p2 - (p.r_d + p.r_d_turb * qd.abs() + stop) * qd) / p.i_d;
+        d[4] = qd / p.a_d;
+    }
+}
+
+#[test]
+fn bell_plate_off_reduces_to_the_classical_mount() {
+    let mut r = raw();
+    r.bell = false;
+    let hem = HemParams::new(r).unwrap();
+    let w = 2.0 * std::f64::consts::PI * 23.0;
+    let amp = 0.4e-3;
+    let shaker = Shaker {
+        hem,
+        amplitude: amp,
+        omega: w,
+    };
+    let classical = Classical { p: r, amp, w };
+    let tol7 = Tolerances::new(1e-10, hem.fluid_atol(amp, 1e-10), 1e-15, 1e-4);
+    let a = hem.fluid_atol(amp, 1e-10);
+    let tol5 = Tolerances::new(1e-10, [a[P_1], a[P_2], a[Q_I], a[Q_D], a[X_D]], 1e-15, 1e-4);
+    let mut i7 = Dopri5::new(tol7);
+    let mut i5 = Dopri5::new(tol5);
+    let (mut y7, mut y5) = ([0.0; HEM_STATES], [0.0; 5]);
+    let (mut t7, mut t5) = (0.0, 0.0);
+    let mut worst: f64 = 0.0;
+    let mut scale: f64 = 0.0;
+    for k in 1..=200 {
+        let tk = k as f64 * 1e-3;
+        i7.advance(&shaker, &mut t7, &mut y7, tk).unwrap();
+        i5.advance(&classical, &mut t5, &mut y5, tk).unwrap();
+        let f7 = shaker.transmitted_force(tk, &y7);
+        let f5 = classical.force(tk, &y5);
+        worst = worst.max((f7 - f5).abs());
+        scale = scale.max(f5.abs());
+        assert_eq!(y7[0], 0.0, "P_b must stay zero without the bell plate");
+        assert_eq!(y7[3], 0.0, "Q_b must stay zero without the bell plate");
+    }
+    assert!(worst < 1e-7 * scale, "worst {worst}, scale {scale}");
+}
+
+#[test]
+fn the_bell_plate_changes_the_high_frequency_force() {
+    // Same stroke, bell on and off: at 200 Hz the bell passage must matter.
+    let on = HemParams::new(raw()).unwrap();
+    let mut r = raw();
+    r.bell = false;
+    let off = HemParams::new(r).unwrap();
+    let run = |hem: HemParams<f64>| {
+        let sh = Shaker {
+            hem,
+            amplitude: 0.05e-3,
+            omega: 2.0 * std::f64::consts::PI * 200.0,
+        };
+        let mut i = Dopri5::new(Tolerances::new(1e-8, hem.fluid_atol(5e-5, 1e-8), 1e-15, 1e-4));
+        let mut y = [0.0; HEM_STATES];
+        let mut t = 0.0;
+        let mut peak: f64 = 0.0;
+        for k in 1..=400 {
+            let tk = k as f64 * 5e-5;
+            i.advance(&sh, &mut t, &mut y, tk).unwrap();
+            if k > 200 {
+                peak = peak.max(sh.transmitted_force(tk, &y).abs());
+            }
+        }
+        peak
+    };
+    let (a, b) = (run(on), run(off));
+    assert!((a - b).abs() > 0.02 * b, "bell on {a} vs off {b}");
+}
+
+#[test]
+fn every_invalid_field_is_named_with_its_range() {
+    let cases: [(&str, fn(&mut HemRaw<f64>)); 8] = [
+        ("hem.c_1", |r| r.c_1 = -1e-11),
+        ("hem.k_r", |r| r.k_r = 0.0),
+        ("hem.i_i", |r| r.i_i = f64::NAN),
+        ("hem.r_i", |r| r.r_i = f64::INFINITY),
+        ("hem.c_b", |r| r.c_b = -1e-12),
+        ("hem.x_dmax", |r| r.x_dmax = 0.0),
+        ("hem.a_b", |r| r.a_b = 4e-3),
+        ("hem.r_i_turb", |r| r.r_i_turb = -1.0),
+    ];
+    for (field, edit) in cases {
+        let mut r = raw();
+        edit(&mut r);
+        let e = HemParams::new(r).unwrap_err();
+        assert_eq!(e.field, field);
+        let msg = e.to_string();
+        assert!(msg.contains(field) && msg.contains("allowed"), "{msg}");
+    }
+}
+
+#[test]
+fn design_ratios_outside_half_to_double_are_refused_by_name() {
+    let e = DesignRatios::new([0.4, 1.0, 1.0, 1.0, 1.0]).unwrap_err();
+    assert_eq!(e.field, "K_r");
+    assert_eq!((e.min, e.max), (0.5, 2.0));
+    let e = DesignRatios::new([1.0, 1.0, 1.0, 1.0, 2.5]).unwrap_err();
+    assert_eq!(e.field, "C_b");
+    let hem = HemParams::new(raw()).unwrap();
+    let d = DesignRatios::new([0.5, 2.0, 1.0, 1.5, 0.8]).unwrap();
+    let h2 = hem.with_design(&d).unwrap();
+    assert_eq!(h2.raw().k_r, 0.5 * hem.raw().k_r);
+    assert_eq!(h2.raw().c_1, 2.0 * hem.raw().c_1);
+    assert_eq!(h2.raw().r_i, 1.5 * hem.raw().r_i);
+    assert_eq!(h2.raw().c_b, 0.8 * hem.raw().c_b);
+}
+
+#[test]
+fn the_end_stop_holds_the_decoupler_near_its_travel_at_low_frequency() {
+    // A slow ±2 mm stroke at 2 Hz pushes the disc against its seats for a long time:
+    // it must not leak far past X_dmax.
+    let hem = HemParams::new(raw()).unwrap();
+    let sh = Shaker {
+        hem,
+        amplitude: 2e-3,
+        omega: 2.0 * std::f64::consts::PI * 2.0,
+    };
+    let mut i = hemopt_core::ode::Rosenbrock23::adaptive(Tolerances::new(
+        1e-6,
+        hem.fluid_atol(2e-3, 1e-7),
+        1e-15,
+        1e-3,
+    ));
+    let mut y = [0.0; HEM_STATES];
+    let mut t = 0.0;
+    let mut xd_peak: f64 = 0.0;
+    for k in 1..=1000 {
+        let tk = k as f64 * 1e-3;
+        i.advance(&sh, &mut t, &mut y, tk).unwrap();
+        xd_peak = xd_peak.max(y[X_D].abs());
+    }
+    assert!(xd_peak < 1.25 * 5e-4, "decoupler reached {xd_peak} m");
+    assert!(xd_peak > 0.9 * 5e-4, "decoupler should reach its seat, got {xd_peak}");
+}

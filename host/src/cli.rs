@@ -1,0 +1,345 @@
+//! The `hemopt` command line (clap). See the command-line contract in
+//! `docs/cli.md`: every subcommand takes `--config FILE` and `--json`; bad input
+//! exits with status 2 and a one-line message naming the field.
+
+use std::path::{Path, PathBuf};
+
+use clap::{Args, Parser, Subcommand};
+use hemopt_core::hem::DesignRatios;
+use hemopt_core::objective::{improvement_percent, Window};
+use hemopt_core::single::{SINGLE_STATES, SINGLE_STATE_NAMES};
+use serde_json::json;
+
+use crate::config::Config;
+use crate::error::HemoptError;
+use crate::models::{self, ModelKind};
+use crate::output::{csv_bytes, write_atomic};
+
+/// hemopt: design hydraulic engine mounts.
+#[derive(Debug, Parser)]
+#[command(name = "hemopt", version, about, long_about = None)]
+pub struct Cli {
+    /// TOML file overriding the built-in configuration.
+    #[arg(long, global = true, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+    /// Print one JSON document on stdout and nothing else.
+    #[arg(long, global = true)]
+    pub json: bool,
+    /// The command.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// Subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// HEM dynamic stiffness and loss angle versus frequency.
+    Dynstiff(DynstiffArgs),
+    /// One objective evaluation.
+    Objective(ObjectiveArgs),
+    /// A time series to CSV.
+    Simulate(SimulateArgs),
+    /// Configuration.
+    Config(ConfigArgs),
+}
+
+/// `hemopt dynstiff`.
+#[derive(Debug, Args)]
+pub struct DynstiffArgs {
+    /// Displacement amplitude of the upper end (mm).
+    #[arg(long)]
+    pub amplitude_mm: f64,
+    /// Lowest frequency (Hz).
+    #[arg(long, default_value_t = 1.0)]
+    pub fmin: f64,
+    /// Highest frequency (Hz).
+    #[arg(long, default_value_t = 250.0)]
+    pub fmax: f64,
+    /// Number of frequencies (log-spaced).
+    #[arg(long, default_value_t = 60)]
+    pub points: usize,
+    /// SVG plot to write (the CSV goes beside it).
+    #[arg(long, default_value = "hemopt-out/dynstiff.svg")]
+    pub out: PathBuf,
+}
+
+/// `hemopt objective`.
+#[derive(Debug, Args)]
+pub struct ObjectiveArgs {
+    /// Model number: 1, 2 or 3.
+    #[arg(long)]
+    pub model: u8,
+    /// Design ratios K_r,C_1,I_i,R_i,C_b, each in [0.5, 2].
+    #[arg(long, default_value = "1,1,1,1,1")]
+    pub ratios: String,
+}
+
+/// `hemopt simulate`.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    /// Model number: 1, 2 or 3.
+    #[arg(long)]
+    pub model: u8,
+    /// Constant engine speed (rpm); without it, the configured run-up.
+    #[arg(long, conflicts_with = "run_up")]
+    pub rpm: Option<f64>,
+    /// The configured run-up (the default).
+    #[arg(long)]
+    pub run_up: bool,
+    /// Duration at constant speed (s).
+    #[arg(long, default_value_t = 1.0)]
+    pub duration: f64,
+    /// Design ratios K_r,C_1,I_i,R_i,C_b, each in [0.5, 2].
+    #[arg(long, default_value = "1,1,1,1,1")]
+    pub ratios: String,
+    /// CSV file to write.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// `hemopt config`.
+#[derive(Debug, Args)]
+pub struct ConfigArgs {
+    /// Print the built-in configuration as TOML.
+    #[arg(long)]
+    pub print_default: bool,
+}
+
+fn input(field: &str, message: impl Into<String>) -> HemoptError {
+    HemoptError::Input {
+        field: field.into(),
+        message: message.into(),
+    }
+}
+
+/// Load the configuration named by `--config`, or the defaults.
+pub fn load_config(path: Option<&Path>) -> Result<Config, HemoptError> {
+    match path {
+        Some(p) => Config::from_file(p),
+        None => Ok(Config::default()),
+    }
+}
+
+fn print_json(v: &serde_json::Value) {
+    println!(
+        "{}",
+        serde_json::to_string_pretty(v).unwrap_or_else(|_| "{}".into())
+    );
+}
+
+/// Run a parsed command line.
+pub fn run(cli: Cli) -> Result<(), HemoptError> {
+    let cfg = load_config(cli.config.as_deref())?;
+    match cli.command {
+        Command::Dynstiff(a) => dynstiff(&cfg, &a, cli.json),
+        Command::Objective(a) => objective(&cfg, &a, cli.json),
+        Command::Simulate(a) => simulate(&cfg, &a, cli.json),
+        Command::Config(a) => {
+            if !a.print_default {
+                return Err(input("config", "nothing to do: use --print-default"));
+            }
+            let d = Config::default();
+            if cli.json {
+                print_json(&serde_json::to_value(&d).unwrap_or_default());
+            } else {
+                print!("{}", d.to_toml());
+            }
+            Ok(())
+        }
+    }
+}
+
+fn check_range(field: &str, v: f64, lo: f64, hi: f64) -> Result<f64, HemoptError> {
+    if v.is_finite() && v > lo && v <= hi {
+        Ok(v)
+    } else {
+        Err(input(field, format!("{v} is out of range: allowed ({lo}, {hi}]")))
+    }
+}
+
+fn dynstiff(cfg: &Config, a: &DynstiffArgs, json_out: bool) -> Result<(), HemoptError> {
+    let amp_mm = check_range("--amplitude-mm", a.amplitude_mm, 0.0, 10.0)?;
+    let fmin = check_range("--fmin", a.fmin, 0.0, 1000.0)?;
+    let fmax = check_range("--fmax", a.fmax, fmin, 2000.0)
+        .map_err(|_| input("--fmax", format!("{} must exceed --fmin {fmin} and be at most 2000", a.fmax)))?;
+    if a.points == 0 || a.points > 2000 {
+        return Err(input("--points", format!("{} is out of range: allowed [1, 2000]", a.points)));
+    }
+    let hem = cfg.hem.params()?;
+    let freqs = crate::dynstiff::log_frequencies(fmin, fmax, a.points);
+    let settings = crate::dynstiff::DynStiffSettings::default();
+    let pts = crate::dynstiff::sweep(&hem, amp_mm * 1e-3, &freqs, &settings)
+        .map_err(|e| HemoptError::sim(e, &hemopt_core::hem::HEM_STATE_NAMES))?;
+    // Outputs: CSV beside the SVG, each written atomically.
+    if let Some(dir) = a.out.parent() {
+        if !dir.as_os_str().is_empty() {
+            crate::output::ensure_dir(dir)?;
+        }
+    }
+    let csv_path = a.out.with_extension("csv");
+    let rows: Vec<Vec<f64>> = pts
+        .iter()
+        .map(|p| {
+            vec![
+                p.frequency_hz,
+                p.stiffness_n_per_m,
+                p.loss_angle_deg,
+                p.storage_n_per_m,
+                p.loss_n_per_m,
+            ]
+        })
+        .collect();
+    let bytes = csv_bytes(
+        &[
+            "frequency_hz",
+            "stiffness_n_per_m",
+            "loss_angle_deg",
+            "storage_n_per_m",
+            "loss_n_per_m",
+        ],
+        &rows,
+    )?;
+    let title = format!("HEM dynamic stiffness, amplitude {amp_mm} mm");
+    let panels = [
+        crate::plot::Panel {
+            title: title.clone(),
+            x_label: "frequency (Hz)".into(),
+            y_label: "|K| (kN/m)".into(),
+            log_x: true,
+            series: vec![crate::plot::Series {
+                name: format!("{amp_mm} mm"),
+                points: pts
+                    .iter()
+                    .map(|p| (p.frequency_hz, p.stiffness_n_per_m / 1e3))
+                    .collect(),
+            }],
+        },
+        crate::plot::Panel {
+            title: "loss angle".into(),
+            x_label: "frequency (Hz)".into(),
+            y_label: "loss angle (deg)".into(),
+            log_x: true,
+            series: vec![crate::plot::Series {
+                name: format!("{amp_mm} mm"),
+                points: pts.iter().map(|p| (p.frequency_hz, p.loss_angle_deg)).collect(),
+            }],
+        },
+    ];
+    crate::plot::write_svg(&a.out, &panels)?;
+    write_atomic(&csv_path, &bytes)?;
+    if json_out {
+        print_json(&json!({
+            "amplitude_mm": amp_mm,
+            "points": pts,
+            "svg": a.out.display().to_string(),
+            "csv": csv_path.display().to_string(),
+        }));
+    } else {
+        println!("{title}");
+        println!("{:>10} {:>14} {:>10}", "f (Hz)", "|K| (kN/m)", "loss (deg)");
+        for p in &pts {
+            println!(
+                "{:>10.2} {:>14.1} {:>10.2}",
+                p.frequency_hz,
+                p.stiffness_n_per_m / 1e3,
+                p.loss_angle_deg
+            );
+        }
+        println!("wrote {} and {}", a.out.display(), csv_path.display());
+    }
+    Ok(())
+}
+
+fn objective(cfg: &Config, a: &ObjectiveArgs, json_out: bool) -> Result<(), HemoptError> {
+    let kind = ModelKind::from_number(a.model)?;
+    let design = models::parse_ratios(&a.ratios)?;
+    let base = DesignRatios::baseline();
+    let (e0, e) = if design == base {
+        let e = models::evaluate(cfg, kind, &design)?;
+        (e, e)
+    } else {
+        let (r0, r1) = rayon::join(
+            || models::evaluate(cfg, kind, &base),
+            || models::evaluate(cfg, kind, &design),
+        );
+        (r0?, r1?)
+    };
+    let imp = improvement_percent(e0.objective, e.objective);
+    if json_out {
+        print_json(&json!({
+            "model": kind.number(),
+            "ratios": design.values(),
+            "objective": e.objective,
+            "baseline_objective": e0.objective,
+            "improvement_percent": imp,
+            "signal": kind.objective_signal(),
+            "peak": e.peak,
+            "steps": e.stats.steps,
+            "rhs_evaluations": e.stats.rhs_evals,
+        }));
+    } else {
+        println!("model No. {}: {}", kind.number(), kind.objective_signal());
+        println!("ratios K_r,C_1,I_i,R_i,C_b = {:?}", design.values());
+        println!("objective (band-limited mean square) = {:.6e}", e.objective);
+        println!("baseline objective                   = {:.6e}", e0.objective);
+        println!("improvement                          = {imp:.3} %");
+    }
+    Ok(())
+}
+
+fn simulate(cfg: &Config, a: &SimulateArgs, json_out: bool) -> Result<(), HemoptError> {
+    let kind = ModelKind::from_number(a.model)?;
+    let design = models::parse_ratios(&a.ratios)?;
+    let (profile, window) = match a.rpm {
+        Some(rpm) => {
+            let p = hemopt_core::excitation::SpeedProfile::constant(rpm)
+                .map_err(|_| input("--rpm", format!("{rpm} is out of range: allowed (0, 20000]")))?;
+            let d = check_range("--duration", a.duration, 0.0, 600.0)?;
+            let w = Window::new(cfg.objective.sample_rate_hz, cfg.objective.cutoff_hz, 0.0, d)?;
+            (p, w)
+        }
+        None => (cfg.run_up.profile()?, cfg.window()?),
+    };
+    if let Some(dir) = a.out.parent() {
+        if !dir.as_os_str().is_empty() {
+            crate::output::ensure_dir(dir)?;
+        }
+    }
+    let (header, rows) = match kind {
+        ModelKind::Single => {
+            let m = models::single_model(cfg, &design, profile)?;
+            let atol = m.atol(models::X_REF, cfg.integrator.atol_frac);
+            let mut rows = Vec::new();
+            models::run_samples::<_, _, SINGLE_STATES>(
+                cfg,
+                &m,
+                atol,
+                &window,
+                &SINGLE_STATE_NAMES,
+                |t, y| {
+                    let mut r = vec![t, profile.rpm(t), m.force(t), m.transmitted_force(y)];
+                    r.extend_from_slice(y);
+                    rows.push(r);
+                },
+            )?;
+            let mut h = vec!["t_s", "rpm", "excitation_n", "transmitted_force_n"];
+            h.extend(SINGLE_STATE_NAMES);
+            (h, rows)
+        }
+        _ => crate::wiring::simulate_vehicle(cfg, kind, &design, profile, &window)?,
+    };
+    let bytes = csv_bytes(&header, &rows)?;
+    write_atomic(&a.out, &bytes)?;
+    if json_out {
+        print_json(&json!({
+            "model": kind.number(),
+            "ratios": design.values(),
+            "out": a.out.display().to_string(),
+            "samples": rows.len(),
+            "columns": header,
+        }));
+    } else {
+        println!("wrote {} samples to {}", rows.len(), a.out.display());
+    }
+    Ok(())
+}

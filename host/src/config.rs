@@ -1,0 +1,383 @@
+//! Configuration: TOML over built-in defaults. Every physical constant of hemopt
+//! lives here, with its unit and provenance in `docs/parameters.md`.
+//!
+//! A configuration file overrides any subset of the defaults; unknown keys are
+//! refused. [`Config::validate`] checks every field and names the first bad one.
+
+use hemopt_core::excitation::{OrderCoeffs, SpeedProfile};
+use hemopt_core::hem::{Decoupler, HemParams, HemRaw};
+use hemopt_core::objective::Window;
+use hemopt_core::single::SingleMount;
+use hemopt_core::ParamError;
+use serde::{Deserialize, Serialize};
+
+use crate::error::HemoptError;
+
+/// The decoupler model, as named in the configuration.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DecouplerKind {
+    /// Eqs. (5) and (8).
+    Nonlinear,
+    /// Disc held at its seat.
+    Locked,
+    /// Disc floating, linear.
+    Free,
+}
+
+/// Mount parameters (SI units), seed eqs. (1)–(9). Defaults: baseline §1.2
+/// (variant A), §1.3 (end stop, calibrated), §1.4 (bell plate).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct HemConfig {
+    /// Rubber stiffness K_r (N/m).
+    pub k_r: f64,
+    /// Rubber damping C_r (N·s/m).
+    pub c_r: f64,
+    /// Mount area A_m (m²).
+    pub a_m: f64,
+    /// Effective pumping area A_p (m²).
+    pub a_p: f64,
+    /// Bell-plate area A_b (m²).
+    pub a_b: f64,
+    /// Decoupler area A_d (m²).
+    pub a_d: f64,
+    /// Upper-chamber compliance C_1 (m⁵/N).
+    pub c_1: f64,
+    /// Lower-chamber compliance C_2 (m⁵/N).
+    pub c_2: f64,
+    /// Bell-chamber compliance C_b (m⁵/N).
+    pub c_b: f64,
+    /// Inertia-track inertia I_i (kg/m⁴).
+    pub i_i: f64,
+    /// Inertia-track laminar resistance R_i (N·s/m⁵).
+    pub r_i: f64,
+    /// Inertia-track turbulent resistance R'_i (N·s²/m⁸).
+    pub r_i_turb: f64,
+    /// Decoupler inertia I_d (kg/m⁴).
+    pub i_d: f64,
+    /// Decoupler laminar resistance R_d (N·s/m⁵).
+    pub r_d: f64,
+    /// Decoupler turbulent resistance R'_d (N·s²/m⁸).
+    pub r_d_turb: f64,
+    /// Bell-passage inertia I_b (kg/m⁴).
+    pub i_b: f64,
+    /// Bell-passage laminar resistance R_b (N·s/m⁵).
+    pub r_b: f64,
+    /// Bell-passage turbulent resistance R'_b (N·s²/m⁸).
+    pub r_b_turb: f64,
+    /// Decoupler free travel, each way (m).
+    pub x_dmax: f64,
+    /// End-stop resistance scale R_0 (N·s/m⁵).
+    pub r_0: f64,
+    /// End-stop displacement scale X_0 (m).
+    pub x_0: f64,
+    /// End-stop flow scale Q_0 (m³/s).
+    pub q_0: f64,
+    /// Switching pressure scale P_0 (Pa).
+    pub p_0: f64,
+    /// Switching width X_1 (m).
+    pub x_1: f64,
+    /// Whether the bell plate is fitted.
+    pub bell: bool,
+    /// Decoupler model.
+    pub decoupler: DecouplerKind,
+}
+
+impl Default for HemConfig {
+    fn default() -> Self {
+        HemConfig {
+            k_r: 512.95e3,
+            c_r: 198.0,
+            a_m: 3.0e-3,
+            a_p: 3.0e-3,
+            a_b: 1.59e-3,
+            a_d: 1.0e-3,
+            c_1: 2.06e-11,
+            c_2: 2.0e-9,
+            c_b: 1.0e-12,
+            i_i: 6.98e6,
+            r_i: 2.96e8,
+            r_i_turb: 0.0,
+            i_d: 5.0e4,
+            r_d: 2.0e7,
+            r_d_turb: 5.0e9,
+            i_b: 2.3e4,
+            r_b: 1.0e6,
+            r_b_turb: 4.0e10,
+            x_dmax: 0.5e-3,
+            r_0: 1.0e-3,
+            x_0: 2.5e-5,
+            q_0: 1.0e-9,
+            p_0: 1.0e3,
+            x_1: 5.0e-6,
+            bell: true,
+            decoupler: DecouplerKind::Nonlinear,
+        }
+    }
+}
+
+impl HemConfig {
+    /// The raw core parameters.
+    pub fn raw(&self) -> HemRaw<f64> {
+        HemRaw {
+            k_r: self.k_r,
+            c_r: self.c_r,
+            a_m: self.a_m,
+            a_p: self.a_p,
+            a_b: self.a_b,
+            a_d: self.a_d,
+            c_1: self.c_1,
+            c_2: self.c_2,
+            c_b: self.c_b,
+            i_i: self.i_i,
+            r_i: self.r_i,
+            r_i_turb: self.r_i_turb,
+            i_d: self.i_d,
+            r_d: self.r_d,
+            r_d_turb: self.r_d_turb,
+            i_b: self.i_b,
+            r_b: self.r_b,
+            r_b_turb: self.r_b_turb,
+            x_dmax: self.x_dmax,
+            r_0: self.r_0,
+            x_0: self.x_0,
+            q_0: self.q_0,
+            p_0: self.p_0,
+            x_1: self.x_1,
+            bell: self.bell,
+            decoupler: match self.decoupler {
+                DecouplerKind::Nonlinear => Decoupler::Nonlinear,
+                DecouplerKind::Locked => Decoupler::Locked,
+                DecouplerKind::Free => Decoupler::Free,
+            },
+        }
+    }
+    /// Validated core parameters.
+    pub fn params(&self) -> Result<HemParams<f64>, ParamError> {
+        HemParams::new(self.raw())
+    }
+}
+
+/// Model No. 3 (seed Section IV.B).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SingleConfig {
+    /// The supported mass (kg): one third of the engine mass, 139.5/3.
+    pub mass_kg: f64,
+    /// Fraction of the vertical engine force that drives the mass (1/3).
+    pub force_fraction: f64,
+}
+
+impl Default for SingleConfig {
+    fn default() -> Self {
+        SingleConfig {
+            mass_kg: 139.5 / 3.0,
+            force_fraction: 1.0 / 3.0,
+        }
+    }
+}
+
+/// The engine run-up of the objective (seed Section IV.B: 1000 → 5000 rpm).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RunUpConfig {
+    /// Start speed (rpm).
+    pub rpm_start: f64,
+    /// End speed (rpm).
+    pub rpm_end: f64,
+    /// Time at the start speed before the ramp, excluded from the average (s).
+    pub t_settle_s: f64,
+    /// Ramp duration (s).
+    pub t_ramp_s: f64,
+}
+
+impl Default for RunUpConfig {
+    fn default() -> Self {
+        RunUpConfig {
+            rpm_start: 1000.0,
+            rpm_end: 5000.0,
+            t_settle_s: 0.5,
+            t_ramp_s: 4.0,
+        }
+    }
+}
+
+impl RunUpConfig {
+    /// The speed profile.
+    pub fn profile(&self) -> Result<SpeedProfile<f64>, ParamError> {
+        SpeedProfile::run_up(self.rpm_start, self.rpm_end, self.t_settle_s, self.t_ramp_s)
+    }
+}
+
+/// Sampling and band limit of the objective.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ObjectiveConfig {
+    /// Output sample rate (Hz).
+    pub sample_rate_hz: f64,
+    /// Band limit of the mean square (Hz).
+    pub cutoff_hz: f64,
+}
+
+impl Default for ObjectiveConfig {
+    fn default() -> Self {
+        ObjectiveConfig {
+            sample_rate_hz: 2000.0,
+            cutoff_hz: 200.0,
+        }
+    }
+}
+
+/// Integrator choice.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Method {
+    /// L-stable Rosenbrock 2(3) (default: the end stop makes the equations stiff).
+    Rosenbrock23,
+    /// Dormand–Prince 5(4).
+    Dopri5,
+    /// Fixed-step RK4.
+    Rk4,
+}
+
+/// Integrator settings.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct IntegratorConfig {
+    /// Method.
+    pub method: Method,
+    /// Relative tolerance (adaptive methods).
+    pub rtol: f64,
+    /// Absolute tolerances as a fraction of each state's scale for a 1 mm stroke.
+    pub atol_frac: f64,
+    /// Largest step (s).
+    pub h_max_s: f64,
+    /// RK4 step (s).
+    pub rk4_step_s: f64,
+}
+
+impl Default for IntegratorConfig {
+    fn default() -> Self {
+        IntegratorConfig {
+            method: Method::Rosenbrock23,
+            rtol: 1e-4,
+            atol_frac: 1e-4,
+            h_max_s: 5e-4,
+            rk4_step_s: 2e-7,
+        }
+    }
+}
+
+/// The whole configuration.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct Config {
+    /// The mount (all three mounts of models No. 1 and 2 share it).
+    pub hem: HemConfig,
+    /// Model No. 3.
+    pub single: SingleConfig,
+    /// The run-up.
+    pub run_up: RunUpConfig,
+    /// The objective.
+    pub objective: ObjectiveConfig,
+    /// The integrator.
+    pub integrator: IntegratorConfig,
+}
+
+impl Config {
+    /// Parse TOML over the defaults and validate.
+    pub fn from_toml(text: &str) -> Result<Self, HemoptError> {
+        let cfg: Config = toml::from_str(text).map_err(|e| HemoptError::Config {
+            message: e.message().to_string(),
+            span: e.span().map(|s| (s.start, s.end)),
+            source_text: text.to_string(),
+        })?;
+        cfg.validate()?;
+        Ok(cfg)
+    }
+
+    /// Read a TOML file over the defaults and validate.
+    pub fn from_file(path: &std::path::Path) -> Result<Self, HemoptError> {
+        let text = std::fs::read_to_string(path).map_err(|e| HemoptError::Input {
+            field: "--config".into(),
+            message: format!("cannot read {}: {e}", path.display()),
+        })?;
+        if text.trim().is_empty() {
+            return Err(HemoptError::Input {
+                field: "--config".into(),
+                message: format!(
+                    "{} is empty: give at least one table, or omit --config for the defaults",
+                    path.display()
+                ),
+            });
+        }
+        Self::from_toml(&text)
+    }
+
+    /// The configuration as TOML.
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).unwrap_or_default()
+    }
+
+    /// Check every field; the error names the first bad one.
+    pub fn validate(&self) -> Result<(), HemoptError> {
+        self.hem.params()?;
+        self.run_up.profile()?;
+        ParamError::check("single.mass_kg", self.single.mass_kg, 0.0, 1e4, true)?;
+        ParamError::check(
+            "single.force_fraction",
+            self.single.force_fraction,
+            0.0,
+            1.0,
+            true,
+        )?;
+        self.window()?;
+        ParamError::check("integrator.rtol", self.integrator.rtol, 1e-14, 0.1, false)?;
+        ParamError::check(
+            "integrator.atol_frac",
+            self.integrator.atol_frac,
+            1e-14,
+            0.1,
+            false,
+        )?;
+        ParamError::check("integrator.h_max_s", self.integrator.h_max_s, 0.0, 0.1, true)?;
+        ParamError::check(
+            "integrator.rk4_step_s",
+            self.integrator.rk4_step_s,
+            1e-9,
+            1e-2,
+            false,
+        )?;
+        Ok(())
+    }
+
+    /// The objective's sampling window over the run-up.
+    pub fn window(&self) -> Result<Window<f64>, ParamError> {
+        let p = self.run_up.profile()?;
+        Window::new(
+            self.objective.sample_rate_hz,
+            self.objective.cutoff_hz,
+            self.run_up.t_settle_s,
+            p.duration(),
+        )
+    }
+
+    /// The force driving model No. 3 along the compression direction: the given
+    /// fraction of the vertical engine force `vertical`, with the sign flipped (an
+    /// upward engine force unloads the mount).
+    pub fn single_forcing(&self, vertical: &OrderCoeffs<f64>) -> OrderCoeffs<f64> {
+        vertical.scaled(-self.single.force_fraction)
+    }
+
+    /// Model No. 3 with the mount `hem` over `profile`, driven by the fraction of
+    /// the vertical engine force `vertical`.
+    pub fn single_model(
+        &self,
+        hem: HemParams<f64>,
+        profile: SpeedProfile<f64>,
+        vertical: &OrderCoeffs<f64>,
+    ) -> Result<SingleMount<f64>, ParamError> {
+        SingleMount::new(hem, self.single.mass_kg, self.single_forcing(vertical), profile)
+    }
+}
