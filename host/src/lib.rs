@@ -5,7 +5,15 @@
 //! and reports. The mount, integrators, model No. 3 and the optimizer's state
 //! machine live in [`hemopt_core`].
 
+pub mod cli;
+pub mod config;
 pub mod dts_driver;
 pub mod dtsbench;
+pub mod dynstiff;
 pub mod engine;
+pub mod error;
+pub mod models;
+pub mod output;
+pub mod plot;
 pub mod vehicle;
+pub mod wiring;
