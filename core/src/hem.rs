@@ -106,6 +106,44 @@ pub struct HemRaw<R: Real> {
     pub decoupler: Decoupler,
 }
 
+impl<R: Real> HemRaw<R> {
+    /// hemopt's built-in baseline mount (provenance of each value in
+    /// `docs/parameters.md`): NVHteam analogue mapped to the lumped form
+    /// (variant A, A_p = 3e-3 m²), calibrated decoupler end stop, estimated bell
+    /// plate with a stiff bell chamber (C_b = 1e-12 m⁵/N).
+    pub fn baseline() -> Self {
+        let c = R::of;
+        HemRaw {
+            k_r: c(512.95e3),
+            c_r: c(198.0),
+            a_m: c(3.0e-3),
+            a_p: c(3.0e-3),
+            a_b: c(1.59e-3),
+            a_d: c(1.0e-3),
+            c_1: c(2.06e-11),
+            c_2: c(2.0e-9),
+            c_b: c(1.0e-12),
+            i_i: c(6.98e6),
+            r_i: c(2.96e8),
+            r_i_turb: c(0.0),
+            i_d: c(5.0e4),
+            r_d: c(2.0e7),
+            r_d_turb: c(5.0e9),
+            i_b: c(2.3e4),
+            r_b: c(1.0e6),
+            r_b_turb: c(4.0e10),
+            x_dmax: c(0.5e-3),
+            r_0: c(1.0e-3),
+            x_0: c(2.5e-5),
+            q_0: c(1.0e-9),
+            p_0: c(1.0e3),
+            x_1: c(5.0e-6),
+            bell: true,
+            decoupler: Decoupler::Nonlinear,
+        }
+    }
+}
+
 /// Validated mount parameters: a `HemParams` that exists is physically valid.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HemParams<R: Real> {
