@@ -1,1 +1,191 @@
-//! (in progress)
+//! Host driver for the core's Directed Tabu Search state machine.
+//!
+//! The core's [`Dts`] only asks and tells; this module owns the loop. It hands
+//! out each batch of mutually independent points ([`Dts::batch_remaining`]: the
+//! coordinate trial points of an exploration step, the two APS points, the new
+//! vertices of a simplex), evaluates the batch with rayon when
+//! [`DriverOptions::parallel`] is set, and tells the values back in the order the
+//! points were asked. Because the machine only sees values in that fixed order,
+//! the run is bit-identical for any number of threads.
+//!
+//! Non-finite values and evaluation errors ([`minimize_fallible`]) count as the
+//! worst value and never reach the caller as errors.
+
+use std::io::IsTerminal;
+
+use hemopt_core::dts::{Ask, Dts, DtsConfig, Point, Termination};
+use hemopt_core::ParamError;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rand_xoshiro::Xoshiro256PlusPlus;
+use rayon::prelude::*;
+
+/// Tabu-list capacity on the host (room for `2n + 2` entries up to n = 11).
+pub const HOST_TABU_CAPACITY: usize = 24;
+/// Visited-regions capacity on the host.
+pub const HOST_VRL_CAPACITY: usize = 64;
+/// Distinct local optima kept on the host.
+pub const HOST_OPTIMA_CAPACITY: usize = 8;
+
+/// The machine the host runs: f64, host capacities, Xoshiro256++.
+pub type HostDts<const N: usize> =
+    Dts<f64, N, HOST_TABU_CAPACITY, HOST_VRL_CAPACITY, HOST_OPTIMA_CAPACITY, Xoshiro256PlusPlus>;
+
+/// How to drive a run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DriverOptions {
+    /// The search parameters (budget, iterations, radii, …).
+    pub config: DtsConfig<f64>,
+    /// Evaluate each batch of independent points in parallel (rayon's current
+    /// pool).
+    pub parallel: bool,
+    /// Show a progress spinner on stderr (only when stderr is a terminal).
+    pub progress: bool,
+}
+
+impl DriverOptions {
+    /// Core defaults for `n` variables, parallel, no progress display.
+    pub fn for_dimension(n: usize) -> Self {
+        DriverOptions {
+            config: DtsConfig::for_dimension(n),
+            parallel: true,
+            progress: false,
+        }
+    }
+}
+
+/// The result of a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DtsOutcome<const N: usize> {
+    /// The global best (design coordinates).
+    pub best: Point<f64, N>,
+    /// Distinct local optima, best first (the first is the global best),
+    /// pairwise at least `d_min` apart in design-variable units.
+    pub local_optima: Vec<Point<f64, N>>,
+    /// Objective evaluations made.
+    pub evaluations: u64,
+    /// Why the run stopped.
+    pub termination: Termination,
+    /// Evaluations whose value was NaN, ±∞ or an error.
+    pub non_finite: u64,
+}
+
+/// Minimise `f` over `[lower, upper]` with DTS seeded by `seed`.
+pub fn minimize<F, const N: usize>(
+    f: F,
+    lower: [f64; N],
+    upper: [f64; N],
+    options: &DriverOptions,
+    seed: u64,
+) -> Result<DtsOutcome<N>, ParamError>
+where
+    F: Fn(&[f64; N]) -> f64 + Sync,
+{
+    minimize_observed(f, lower, upper, options, seed, |_, _, _| {})
+}
+
+/// [`minimize`] for an objective that can fail: an `Err` counts as the worst
+/// value.
+pub fn minimize_fallible<F, E, const N: usize>(
+    f: F,
+    lower: [f64; N],
+    upper: [f64; N],
+    options: &DriverOptions,
+    seed: u64,
+) -> Result<DtsOutcome<N>, ParamError>
+where
+    F: Fn(&[f64; N]) -> Result<f64, E> + Sync,
+{
+    minimize_observed(
+        |x| f(x).unwrap_or(f64::INFINITY),
+        lower,
+        upper,
+        options,
+        seed,
+        |_, _, _| {},
+    )
+}
+
+/// [`minimize`] that also calls `observer(index, point, value)` for every
+/// evaluation, in the order the points were asked (`index` counts from 1; the
+/// value is as returned by `f`, before non-finite values are replaced).
+pub fn minimize_observed<F, O, const N: usize>(
+    f: F,
+    lower: [f64; N],
+    upper: [f64; N],
+    options: &DriverOptions,
+    seed: u64,
+    mut observer: O,
+) -> Result<DtsOutcome<N>, ParamError>
+where
+    F: Fn(&[f64; N]) -> f64 + Sync,
+    O: FnMut(u64, &[f64; N], f64),
+{
+    let mut dts = HostDts::<N>::with_seed(lower, upper, options.config, seed)?;
+    let bar = progress_bar(options.progress);
+    let mut points: Vec<[f64; N]> = Vec::with_capacity(N + 2);
+    let mut values: Vec<f64> = Vec::with_capacity(N + 2);
+    let mut index = 0u64;
+    let mut non_finite = 0u64;
+    let termination = loop {
+        points.clear();
+        for _ in 0..dts.batch_remaining() {
+            match dts.ask() {
+                Ask::Point(x) => points.push(x),
+                Ask::Wait | Ask::Done(_) => break,
+            }
+        }
+        if points.is_empty() {
+            // Every value is in, so the machine either hands out a point or ends.
+            match dts.ask() {
+                Ask::Point(x) => points.push(x),
+                Ask::Done(t) => break t,
+                Ask::Wait => break dts.termination().unwrap_or(Termination::Completed),
+            }
+        }
+        values.clear();
+        if options.parallel && points.len() > 1 {
+            values.par_extend(points.par_iter().map(&f));
+        } else {
+            values.extend(points.iter().map(&f));
+        }
+        for (x, &v) in points.iter().zip(values.iter()) {
+            index += 1;
+            if !v.is_finite() {
+                non_finite += 1;
+            }
+            observer(index, x, v);
+            // Cannot fail: every value answers an asked point.
+            let _ = dts.tell(v);
+        }
+        if let Some(b) = &bar {
+            let best = dts.best().map_or(f64::NAN, |p| p.f);
+            b.set_message(format!("{:?}, best {best:.6e}", dts.stage()));
+            b.set_position(dts.evaluations());
+        }
+    };
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    let best = dts.best().unwrap_or(Point {
+        x: lower,
+        f: f64::MAX,
+    });
+    Ok(DtsOutcome {
+        best,
+        local_optima: dts.local_optima().iter().copied().collect(),
+        evaluations: dts.evaluations(),
+        termination,
+        non_finite,
+    })
+}
+
+fn progress_bar(wanted: bool) -> Option<ProgressBar> {
+    if !wanted || !std::io::stderr().is_terminal() {
+        return None;
+    }
+    let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr());
+    if let Ok(style) = ProgressStyle::with_template("{spinner} DTS {pos} evaluations, {msg}") {
+        bar.set_style(style);
+    }
+    Some(bar)
+}
