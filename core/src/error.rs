@@ -26,7 +26,11 @@ impl ParamError {
         hi: f64,
         lo_exclusive: bool,
     ) -> Result<f64, ParamError> {
-        let below = if lo_exclusive { value <= lo } else { value < lo };
+        let below = if lo_exclusive {
+            value <= lo
+        } else {
+            value < lo
+        };
         if !value.is_finite() || below || value > hi {
             Err(ParamError {
                 field,

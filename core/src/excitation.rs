@@ -48,13 +48,7 @@ impl<R: Real> SpeedProfile<R> {
 
     /// A validated run-up.
     pub fn run_up(rpm_start: R, rpm_end: R, t_settle: R, t_ramp: R) -> Result<Self, ParamError> {
-        ParamError::check(
-            "run_up.rpm_start",
-            rpm_start.to_f64(),
-            0.0,
-            20_000.0,
-            true,
-        )?;
+        ParamError::check("run_up.rpm_start", rpm_start.to_f64(), 0.0, 20_000.0, true)?;
         ParamError::check("run_up.rpm_end", rpm_end.to_f64(), 0.0, 20_000.0, true)?;
         ParamError::check("run_up.t_settle", t_settle.to_f64(), 0.0, 3600.0, false)?;
         ParamError::check("run_up.t_ramp", t_ramp.to_f64(), 0.0, 3600.0, true)?;

@@ -261,7 +261,11 @@ impl<R: Real> HemParams<R> {
         let p = &self.raw;
         let (p_b, p_1, p_2) = (at(s, P_B), at(s, P_1), at(s, P_2));
         let (q_b, q_i, q_d, x_d) = (at(s, Q_B), at(s, Q_I), at(s, Q_D), at(s, X_D));
-        let (q_b, p_b) = if p.bell { (q_b, p_b) } else { (R::ZERO, R::ZERO) };
+        let (q_b, p_b) = if p.bell {
+            (q_b, p_b)
+        } else {
+            (R::ZERO, R::ZERO)
+        };
         // (4) inertia track
         let dq_i = (p_1 - p_2 - (p.r_i + p.r_i_turb * q_i.abs()) * q_i) / p.i_i;
         // (5) decoupler
@@ -337,7 +341,7 @@ impl<R: Real> HemParams<R> {
     pub fn fluid_atol(&self, x_ref: R, frac: R) -> [R; HEM_STATES] {
         let p = &self.raw;
         let pressure = p.a_p * x_ref / p.c_1; // ≈ k_m x / A_p
-        let flow = p.a_p * x_ref * R::of(2.0 * 3.141_592_653_589_793 * 50.0);
+        let flow = p.a_p * x_ref * R::of(2.0 * core::f64::consts::PI * 50.0);
         [
             pressure * frac,
             pressure * frac,

@@ -26,7 +26,7 @@ pub fn lu_factor<R: Real, const N: usize>(a: &mut [[R; N]; N], piv: &mut [usize;
                 p = i;
             }
         }
-        if !(best > R::ZERO) || !best.is_finite() {
+        if best.partial_cmp(&R::ZERO) != Some(core::cmp::Ordering::Greater) || !best.is_finite() {
             return false;
         }
         a.swap(k, p);

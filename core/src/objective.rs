@@ -74,7 +74,13 @@ impl<R: Real> Window<R> {
     pub fn new(sample_rate_hz: R, cutoff_hz: R, t_start: R, t_end: R) -> Result<Self, ParamError> {
         let fs = sample_rate_hz.to_f64();
         ParamError::check("objective.sample_rate_hz", fs, 0.0, 1e7, true)?;
-        ParamError::check("objective.cutoff_hz", cutoff_hz.to_f64(), 0.0, 0.45 * fs, true)?;
+        ParamError::check(
+            "objective.cutoff_hz",
+            cutoff_hz.to_f64(),
+            0.0,
+            0.45 * fs,
+            true,
+        )?;
         ParamError::check("objective.t_end", t_end.to_f64(), 0.0, 3600.0, true)?;
         ParamError::check(
             "objective.t_start",

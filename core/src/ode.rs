@@ -91,13 +91,17 @@ impl<R: Real, const N: usize> Tolerances<R, N> {
     fn err_norm(&self, err: &[R; N], y0: &[R; N], y1: &[R; N]) -> R {
         let mut s = R::ZERO;
         for (i, e) in err.iter().enumerate() {
-            let scale = at(&self.atol, i)
-                + self.rtol * R::max_of(at(y0, i).abs(), at(y1, i).abs());
+            let scale = at(&self.atol, i) + self.rtol * R::max_of(at(y0, i).abs(), at(y1, i).abs());
             let r = *e / scale;
             s += r * r;
         }
         (s / R::of_usize(N.max(1))).sqrt()
     }
+}
+
+/// True for a positive number (false for NaN).
+fn is_positive<R: Real>(x: R) -> bool {
+    x.partial_cmp(&R::ZERO) == Some(core::cmp::Ordering::Greater)
 }
 
 fn check_span<R: Real>(t: R, t_end: R) -> Result<(), OdeError> {
@@ -135,13 +139,7 @@ impl<R: Real> Rk4<R> {
     }
 
     /// One RK4 step of length `h` from `(t, y)`.
-    pub fn step<S: System<R, N>, const N: usize>(
-        &mut self,
-        sys: &S,
-        t: R,
-        y: &mut [R; N],
-        h: R,
-    ) {
+    pub fn step<S: System<R, N>, const N: usize>(&mut self, sys: &S, t: R, y: &mut [R; N], h: R) {
         let half = R::of(0.5);
         let mut k1 = [R::ZERO; N];
         let mut k2 = [R::ZERO; N];
@@ -180,7 +178,7 @@ impl<R: Real, const N: usize> Integrator<R, N> for Rk4<R> {
         t_end: R,
     ) -> Result<(), OdeError> {
         check_span(*t, t_end)?;
-        if !(self.h > R::ZERO) {
+        if !is_positive(self.h) {
             return Err(OdeError::InvalidSpan);
         }
         let span = t_end - *t;
@@ -501,6 +499,7 @@ impl<R: Real, const N: usize> Rosenbrock23<R, N> {
     }
 
     /// Jacobian (analytic or forward differences) and time derivative at `(t, y)`.
+    #[allow(clippy::too_many_arguments)] // all inputs and both outputs of one evaluation
     fn jacobian<S: System<R, N>>(
         &mut self,
         sys: &S,
@@ -571,7 +570,7 @@ impl<R: Real, const N: usize> Integrator<R, N> for Rosenbrock23<R, N> {
         let (adaptive, tol) = match self.mode {
             StepMode::Adaptive(tol) => (true, Some(tol)),
             StepMode::Fixed(h) => {
-                if !(h > R::ZERO) {
+                if !is_positive(h) {
                     return Err(OdeError::InvalidSpan);
                 }
                 (false, None)

@@ -4,7 +4,8 @@
 //! method syntax, so that the same code compiles and gives the same numbers in a
 //! `no_std` firmware and in host unit tests (where `std` would otherwise shadow
 //! them). With the `micromath` feature, `f32` uses micromath's fast approximations
-//! for `exp`, `atan`, `sin`, `cos` and `sqrt` instead (error measured in tests).
+//! for `exp`, `atan`, `atan2`, `sin` and `cos` instead (their error against libm is
+//! measured in a test); `sqrt`, `ln` and `powf` stay on libm.
 
 use core::fmt::Debug;
 use core::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
@@ -216,13 +217,14 @@ impl Real for f32 {
         libm::fabsf(self)
     }
     fn sqrt(self) -> Self {
-        micromath::F32Ext::sqrt(self)
+        // micromath's sqrt is a bit trick with ~6 % error; the FPU's VSQRT is exact.
+        libm::sqrtf(self)
     }
     fn exp(self) -> Self {
         micromath::F32Ext::exp(self)
     }
     fn ln(self) -> Self {
-        micromath::F32Ext::ln(self)
+        libm::logf(self)
     }
     fn atan(self) -> Self {
         micromath::F32Ext::atan(self)
@@ -237,7 +239,8 @@ impl Real for f32 {
         micromath::F32Ext::cos(self)
     }
     fn powf(self, p: Self) -> Self {
-        micromath::F32Ext::powf(self, p)
+        // Step-size control only: keep it exact.
+        libm::powf(self, p)
     }
     fn floor(self) -> Self {
         libm::floorf(self)
@@ -251,32 +254,70 @@ impl Real for f32 {
 mod tests {
     use super::Real;
 
-    /// Largest relative error of the f32 path against f64 libm over a grid.
-    fn worst_rel_err(f32f: fn(f32) -> f32, f64f: fn(f64) -> f64, lo: f64, hi: f64) -> f64 {
+    /// Largest error of the f32 path against f64 libm over a grid: relative to
+    /// max(|exact|, `floor`), so `floor = 1` gives the absolute error near zero.
+    fn worst_err(f32f: fn(f32) -> f32, f64f: fn(f64) -> f64, lo: f64, hi: f64, floor: f64) -> f64 {
         let mut worst: f64 = 0.0;
-        for k in 0..=2000 {
-            let x = lo + (hi - lo) * f64::from(k) / 2000.0;
+        for k in 0..=4000 {
+            let x = lo + (hi - lo) * f64::from(k) / 4000.0;
             let a = f64::from(f32f(x as f32));
             let b = f64f(f64::from(x as f32));
-            let scale = b.abs().max(1e-3);
-            worst = worst.max((a - b).abs() / scale);
+            worst = worst.max((a - b).abs() / b.abs().max(floor));
         }
         worst
     }
 
     #[test]
     fn f32_functions_track_f64_libm_within_the_documented_error() {
-        // libm f32: ~1 ulp. micromath: its documented ~0.1–1 % class approximations.
-        let tol = if cfg!(feature = "micromath") { 2e-2 } else { 1e-6 };
-        let cases: [(fn(f32) -> f32, fn(f64) -> f64, f64, f64); 4] = [
-            (<f32 as Real>::exp, <f64 as Real>::exp, -20.0, 20.0),
-            (<f32 as Real>::atan, <f64 as Real>::atan, -50.0, 50.0),
-            (<f32 as Real>::sin, <f64 as Real>::sin, -10.0, 10.0),
-            (<f32 as Real>::sqrt, <f64 as Real>::sqrt, 0.0, 1e4),
+        // (function, range, error floor, bound with libm, bound with micromath).
+        // The micromath bounds are the measured errors rounded up (docs/model.md).
+        type Case = (fn(f32) -> f32, fn(f64) -> f64, f64, f64, f64, f64, f64);
+        let cases: [Case; 4] = [
+            (
+                <f32 as Real>::exp,
+                <f64 as Real>::exp,
+                -20.0,
+                20.0,
+                0.0,
+                1e-6,
+                1e-2,
+            ),
+            (
+                <f32 as Real>::atan,
+                <f64 as Real>::atan,
+                -50.0,
+                50.0,
+                1.0,
+                1e-6,
+                5e-3,
+            ),
+            (
+                <f32 as Real>::sin,
+                <f64 as Real>::sin,
+                -10.0,
+                10.0,
+                1.0,
+                1e-6,
+                2e-3,
+            ),
+            (
+                <f32 as Real>::sqrt,
+                <f64 as Real>::sqrt,
+                1e-3,
+                1e4,
+                0.0,
+                1e-6,
+                1e-6,
+            ),
         ];
-        for (a, b, lo, hi) in cases {
-            let e = worst_rel_err(a, b, lo, hi);
-            assert!(e < tol, "relative error {e} over [{lo}, {hi}] exceeds {tol}");
+        for (a, b, lo, hi, floor, tol_libm, tol_micro) in cases {
+            let tol = if cfg!(feature = "micromath") {
+                tol_micro
+            } else {
+                tol_libm
+            };
+            let e = worst_err(a, b, lo, hi, floor);
+            assert!(e < tol, "error {e} over [{lo}, {hi}] exceeds {tol}");
         }
     }
 

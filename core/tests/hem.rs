@@ -1,5 +1,7 @@
 //! The mount: validation, the bell-plate-off reduction, physical sanity.
 
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // test code may fail loudly
+
 use hemopt_core::hem::{
     Decoupler, DesignRatios, HemParams, HemRaw, Shaker, HEM_STATES, P_1, P_2, Q_D, Q_I, X_D,
 };
@@ -56,7 +58,10 @@ impl Classical {
         let dp = s[0] - s[1];
         let arg = ((2.0 / std::f64::consts::PI) * s[4] * (dp / p.p_0).atan() - p.x_dmax) / p.x_1;
         let a_dfnc = p.a_d / std::f64::consts::PI * (std::f64::consts::FRAC_PI_2 - arg.atan());
-        p.c_r * v + p.k_r * x + (p.a_p - a_dfnc) * dp + p.a_p * s[1]
+        p.c_r * v
+            + p.k_r * x
+            + (p.a_p - a_dfnc) * dp
+            + p.a_p * s[1]
             + p.a_d * (p.r_d + p.r_d_turb * s[3].abs()) * s[3]
     }
 }
@@ -123,7 +128,12 @@ fn the_bell_plate_changes_the_high_frequency_force() {
             amplitude: 0.05e-3,
             omega: 2.0 * std::f64::consts::PI * 200.0,
         };
-        let mut i = Dopri5::new(Tolerances::new(1e-8, hem.fluid_atol(5e-5, 1e-8), 1e-15, 1e-4));
+        let mut i = Dopri5::new(Tolerances::new(
+            1e-8,
+            hem.fluid_atol(5e-5, 1e-8),
+            1e-15,
+            1e-4,
+        ));
         let mut y = [0.0; HEM_STATES];
         let mut t = 0.0;
         let mut peak: f64 = 0.0;
@@ -142,7 +152,8 @@ fn the_bell_plate_changes_the_high_frequency_force() {
 
 #[test]
 fn every_invalid_field_is_named_with_its_range() {
-    let cases: [(&str, fn(&mut HemRaw<f64>)); 8] = [
+    type Edit = (&'static str, fn(&mut HemRaw<f64>));
+    let cases: [Edit; 8] = [
         ("hem.c_1", |r| r.c_1 = -1e-11),
         ("hem.k_r", |r| r.k_r = 0.0),
         ("hem.i_i", |r| r.i_i = f64::NAN),
@@ -203,5 +214,8 @@ fn the_end_stop_holds_the_decoupler_near_its_travel_at_low_frequency() {
         xd_peak = xd_peak.max(y[X_D].abs());
     }
     assert!(xd_peak < 1.25 * 5e-4, "decoupler reached {xd_peak} m");
-    assert!(xd_peak > 0.9 * 5e-4, "decoupler should reach its seat, got {xd_peak}");
+    assert!(
+        xd_peak > 0.9 * 5e-4,
+        "decoupler should reach its seat, got {xd_peak}"
+    );
 }

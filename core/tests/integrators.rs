@@ -1,5 +1,7 @@
 //! Integrators: convergence order, stiff accuracy, error paths.
 
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // test code may fail loudly
+
 use hemopt_core::hem::{Decoupler, HemParams, HemRaw, Shaker, HEM_STATES};
 use hemopt_core::ode::{Dopri5, Integrator, Rk4, Rosenbrock23, System, Tolerances};
 use hemopt_core::OdeError;
@@ -83,7 +85,10 @@ fn adaptive_methods_meet_their_tolerance_on_the_oscillator() {
         assert!(e_dp < 100.0 * rtol, "dopri5 error {e_dp} at rtol {rtol}");
         // Second order under error-per-step control: the global error gathers the
         // local errors of ~(1/rtol)^(1/3) steps.
-        assert!(e_rb < 1000.0 * rtol, "rosenbrock error {e_rb} at rtol {rtol}");
+        assert!(
+            e_rb < 1000.0 * rtol,
+            "rosenbrock error {e_rb} at rtol {rtol}"
+        );
     }
 }
 
@@ -102,7 +107,9 @@ fn rosenbrock_takes_large_steps_on_a_stiff_problem() {
     let mut integ = Rosenbrock23::adaptive(tol);
     let mut y = [1.0];
     let mut t = 0.0;
-    integ.advance(&StiffRelaxation, &mut t, &mut y, 1.0).unwrap();
+    integ
+        .advance(&StiffRelaxation, &mut t, &mut y, 1.0)
+        .unwrap();
     // Slow manifold: y ≈ cos t + sin t / λ.
     assert!((y[0] - (1.0f64.cos() + 1.0f64.sin() / 1e6)).abs() < 1e-6);
     assert!(integ.stats().steps < 2_000, "{:?}", integ.stats());

@@ -41,6 +41,81 @@ pub enum Command {
     Simulate(SimulateArgs),
     /// Configuration.
     Config(ConfigArgs),
+    /// Directed Tabu Search over K_r, C_1, I_i, R_i, C_b on one model.
+    Optimize(OptimizeArgs),
+    /// The paper's studies: Fig. 3, Table I, Fig. 4 and report.md.
+    Reproduce(ReproduceArgs),
+    /// Studies of single parts of the paper.
+    Study(StudyArgs),
+    /// DTS on a classical test function.
+    DtsBench(DtsBenchArgs),
+}
+
+/// `hemopt optimize`.
+#[derive(Debug, Args)]
+pub struct OptimizeArgs {
+    /// Model number: 1, 2 or 3.
+    #[arg(long)]
+    pub model: u8,
+    /// Objective evaluations (default: reproduce.budget of the configuration).
+    #[arg(long)]
+    pub budget: Option<u64>,
+    /// Seed (default: reproduce.seed of the configuration).
+    #[arg(long)]
+    pub seed: Option<u64>,
+}
+
+/// `hemopt reproduce`.
+#[derive(Debug, Args)]
+pub struct ReproduceArgs {
+    /// Output directory.
+    #[arg(long, default_value = "hemopt-out")]
+    pub out: PathBuf,
+    /// Coarser settings (shorter run-up, smaller budgets, coarser grids).
+    #[arg(long)]
+    pub quick: bool,
+    /// Seed of the optimizations (default: reproduce.seed of the configuration).
+    #[arg(long)]
+    pub seed: Option<u64>,
+}
+
+/// `hemopt study`.
+#[derive(Debug, Args)]
+pub struct StudyArgs {
+    /// Which study.
+    #[command(subcommand)]
+    pub which: StudyKind,
+}
+
+/// The studies.
+#[derive(Debug, Subcommand)]
+pub enum StudyKind {
+    /// The parameter study of Fig. 3.
+    Params {
+        /// Output directory.
+        #[arg(long, default_value = "hemopt-out")]
+        out: PathBuf,
+        /// Coarser speed grid.
+        #[arg(long)]
+        quick: bool,
+    },
+}
+
+/// `hemopt dts-bench`.
+#[derive(Debug, Args)]
+pub struct DtsBenchArgs {
+    /// Test function name.
+    #[arg(long)]
+    pub function: String,
+    /// Independent runs.
+    #[arg(long, default_value_t = 100)]
+    pub runs: usize,
+    /// Seed of the first run (run i uses seed + i).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Evaluation budget per run.
+    #[arg(long)]
+    pub budget: Option<u64>,
 }
 
 /// `hemopt dynstiff`.
@@ -134,6 +209,12 @@ pub fn run(cli: Cli) -> Result<(), HemoptError> {
         Command::Dynstiff(a) => dynstiff(&cfg, &a, cli.json),
         Command::Objective(a) => objective(&cfg, &a, cli.json),
         Command::Simulate(a) => simulate(&cfg, &a, cli.json),
+        Command::Optimize(a) => optimize(&cfg, &a, cli.json),
+        Command::Reproduce(a) => reproduce(&cfg, &a, cli.json),
+        Command::Study(a) => match a.which {
+            StudyKind::Params { out, quick } => study_params(&cfg, &out, quick, cli.json),
+        },
+        Command::DtsBench(a) => dts_bench(&a, cli.json),
         Command::Config(a) => {
             if !a.print_default {
                 return Err(input("config", "nothing to do: use --print-default"));
@@ -153,17 +234,27 @@ fn check_range(field: &str, v: f64, lo: f64, hi: f64) -> Result<f64, HemoptError
     if v.is_finite() && v > lo && v <= hi {
         Ok(v)
     } else {
-        Err(input(field, format!("{v} is out of range: allowed ({lo}, {hi}]")))
+        Err(input(
+            field,
+            format!("{v} is out of range: allowed ({lo}, {hi}]"),
+        ))
     }
 }
 
 fn dynstiff(cfg: &Config, a: &DynstiffArgs, json_out: bool) -> Result<(), HemoptError> {
     let amp_mm = check_range("--amplitude-mm", a.amplitude_mm, 0.0, 10.0)?;
     let fmin = check_range("--fmin", a.fmin, 0.0, 1000.0)?;
-    let fmax = check_range("--fmax", a.fmax, fmin, 2000.0)
-        .map_err(|_| input("--fmax", format!("{} must exceed --fmin {fmin} and be at most 2000", a.fmax)))?;
+    let fmax = check_range("--fmax", a.fmax, fmin, 2000.0).map_err(|_| {
+        input(
+            "--fmax",
+            format!("{} must exceed --fmin {fmin} and be at most 2000", a.fmax),
+        )
+    })?;
     if a.points == 0 || a.points > 2000 {
-        return Err(input("--points", format!("{} is out of range: allowed [1, 2000]", a.points)));
+        return Err(input(
+            "--points",
+            format!("{} is out of range: allowed [1, 2000]", a.points),
+        ));
     }
     let hem = cfg.hem.params()?;
     let freqs = crate::dynstiff::log_frequencies(fmin, fmax, a.points);
@@ -221,7 +312,10 @@ fn dynstiff(cfg: &Config, a: &DynstiffArgs, json_out: bool) -> Result<(), Hemopt
             log_x: true,
             series: vec![crate::plot::Series {
                 name: format!("{amp_mm} mm"),
-                points: pts.iter().map(|p| (p.frequency_hz, p.loss_angle_deg)).collect(),
+                points: pts
+                    .iter()
+                    .map(|p| (p.frequency_hz, p.loss_angle_deg))
+                    .collect(),
             }],
         },
     ];
@@ -281,7 +375,10 @@ fn objective(cfg: &Config, a: &ObjectiveArgs, json_out: bool) -> Result<(), Hemo
         println!("model No. {}: {}", kind.number(), kind.objective_signal());
         println!("ratios K_r,C_1,I_i,R_i,C_b = {:?}", design.values());
         println!("objective (band-limited mean square) = {:.6e}", e.objective);
-        println!("baseline objective                   = {:.6e}", e0.objective);
+        println!(
+            "baseline objective                   = {:.6e}",
+            e0.objective
+        );
         println!("improvement                          = {imp:.3} %");
     }
     Ok(())
@@ -292,10 +389,19 @@ fn simulate(cfg: &Config, a: &SimulateArgs, json_out: bool) -> Result<(), Hemopt
     let design = models::parse_ratios(&a.ratios)?;
     let (profile, window) = match a.rpm {
         Some(rpm) => {
-            let p = hemopt_core::excitation::SpeedProfile::constant(rpm)
-                .map_err(|_| input("--rpm", format!("{rpm} is out of range: allowed (0, 20000]")))?;
+            let p = hemopt_core::excitation::SpeedProfile::constant(rpm).map_err(|_| {
+                input(
+                    "--rpm",
+                    format!("{rpm} is out of range: allowed (0, 20000]"),
+                )
+            })?;
             let d = check_range("--duration", a.duration, 0.0, 600.0)?;
-            let w = Window::new(cfg.objective.sample_rate_hz, cfg.objective.cutoff_hz, 0.0, d)?;
+            let w = Window::new(
+                cfg.objective.sample_rate_hz,
+                cfg.objective.cutoff_hz,
+                0.0,
+                d,
+            )?;
             (p, w)
         }
         None => (cfg.run_up.profile()?, cfg.window()?),
@@ -340,6 +446,128 @@ fn simulate(cfg: &Config, a: &SimulateArgs, json_out: bool) -> Result<(), Hemopt
         }));
     } else {
         println!("wrote {} samples to {}", rows.len(), a.out.display());
+    }
+    Ok(())
+}
+
+fn progress_wanted(json_out: bool) -> bool {
+    use std::io::IsTerminal;
+    !json_out && std::io::stderr().is_terminal()
+}
+
+fn optimize(cfg: &Config, a: &OptimizeArgs, json_out: bool) -> Result<(), HemoptError> {
+    let kind = ModelKind::from_number(a.model)?;
+    let budget = a.budget.unwrap_or(cfg.reproduce.budget);
+    if budget == 0 || budget > 1_000_000 {
+        return Err(input(
+            "--budget",
+            format!("{budget} is out of range: allowed [1, 1000000]"),
+        ));
+    }
+    let seed = a.seed.unwrap_or(cfg.reproduce.seed);
+    let r = crate::study::optimize(cfg, kind, budget, seed, progress_wanted(json_out))?;
+    if json_out {
+        print_json(&serde_json::to_value(&r).unwrap_or_default());
+    } else {
+        println!("model No. {}: {}", r.model, kind.objective_signal());
+        println!("baseline objective {:.6e}", r.baseline_objective);
+        println!(
+            "global optimum {:?}: objective {:.6e}, improvement {:.2} %",
+            r.global.ratios, r.global.objective, r.global.improvement_percent
+        );
+        for (k, l) in r.local_optima.iter().enumerate() {
+            println!(
+                "  optimum {}: {:?} improvement {:.2} %",
+                k + 1,
+                l.ratios,
+                l.improvement_percent
+            );
+        }
+        println!("{} evaluations, stopped: {}", r.evaluations, r.termination);
+    }
+    Ok(())
+}
+
+fn reproduce(cfg: &Config, a: &ReproduceArgs, json_out: bool) -> Result<(), HemoptError> {
+    let opts = crate::reproduce::ReproduceOptions {
+        quick: a.quick,
+        seed: a.seed.unwrap_or(cfg.reproduce.seed),
+        progress: progress_wanted(json_out),
+    };
+    let r = crate::reproduce::reproduce(cfg, &a.out, &opts)?;
+    if json_out {
+        print_json(&json!({
+            "out": a.out.display().to_string(),
+            "table1": r.table1,
+            "ranking": r.ranking,
+            "seed": r.seed,
+            "quick": r.quick,
+            "seconds": r.seconds,
+        }));
+    } else {
+        println!(
+            "wrote Table I, Fig. 3, Fig. 4 and report.md to {} in {:.0} s",
+            a.out.display(),
+            r.seconds
+        );
+        for row in &r.table1.rows {
+            println!(
+                "  model {} {:>2}: {:?} own {:.2} %, in model No. 1 {:.2} %",
+                row.model,
+                row.point,
+                row.ratios,
+                row.improvement_own_percent,
+                row.improvement_reference_percent
+            );
+        }
+    }
+    Ok(())
+}
+
+fn study_params(cfg: &Config, out: &Path, quick: bool, json_out: bool) -> Result<(), HemoptError> {
+    let cfg = if quick { cfg.quick() } else { cfg.clone() };
+    crate::output::ensure_dir(out)?;
+    let settings = crate::reproduce::study_settings(&cfg);
+    let (curves, ranking) = crate::study::parameter_study(&cfg, &settings)?;
+    crate::reproduce::write_fig3(out, &curves, &ranking)?;
+    if json_out {
+        print_json(
+            &json!({ "out": out.display().to_string(), "ranking": ranking, "curves": curves }),
+        );
+    } else {
+        println!("parameter ranking (influence on the steady-state peak seat acceleration):");
+        for (k, r) in ranking.iter().enumerate() {
+            println!("  {:>2}. {:<4} {:.3}", k + 1, r.parameter, r.influence);
+        }
+        println!(
+            "wrote fig3-*.svg, fig3.csv, fig3-ranking.csv to {}",
+            out.display()
+        );
+    }
+    Ok(())
+}
+
+fn dts_bench(a: &DtsBenchArgs, json_out: bool) -> Result<(), HemoptError> {
+    if a.runs == 0 || a.runs > 100_000 {
+        return Err(input(
+            "--runs",
+            format!("{} is out of range: allowed [1, 100000]", a.runs),
+        ));
+    }
+    if let Some(b) = a.budget {
+        if b == 0 || b > 10_000_000 {
+            return Err(input(
+                "--budget",
+                format!("{b} is out of range: allowed [1, 10000000]"),
+            ));
+        }
+    }
+    let r = crate::dtsbench::run(&a.function, a.runs, a.seed, a.budget)
+        .map_err(|e| input("--function", e.to_string()))?;
+    if json_out {
+        print_json(&serde_json::to_value(&r).unwrap_or_default());
+    } else {
+        println!("{}", serde_json::to_string_pretty(&r).unwrap_or_default());
     }
     Ok(())
 }

@@ -234,9 +234,10 @@ impl Default for ObjectiveConfig {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Method {
-    /// L-stable Rosenbrock 2(3) (default: the end stop makes the equations stiff).
+    /// L-stable Rosenbrock 2(3): the cheaper method once the decoupler end stop
+    /// makes the equations stiff (see docs/performance.md).
     Rosenbrock23,
-    /// Dormand–Prince 5(4).
+    /// Dormand–Prince 5(4): the default, chosen from the work-precision table.
     Dopri5,
     /// Fixed-step RK4.
     Rk4,
@@ -261,11 +262,67 @@ pub struct IntegratorConfig {
 impl Default for IntegratorConfig {
     fn default() -> Self {
         IntegratorConfig {
-            method: Method::Rosenbrock23,
-            rtol: 1e-4,
+            method: Method::Dopri5,
+            rtol: 1e-5,
             atol_frac: 1e-4,
             h_max_s: 5e-4,
             rk4_step_s: 2e-7,
+        }
+    }
+}
+
+/// Settings of `hemopt reproduce` and `hemopt study params`; `quick_*` values
+/// replace their full counterparts under `--quick`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ReproduceConfig {
+    /// DTS evaluation budget per model.
+    pub budget: u64,
+    /// DTS budget under `--quick`.
+    pub quick_budget: u64,
+    /// Seed of the optimizations.
+    pub seed: u64,
+    /// Parameter study: lowest engine speed (rpm).
+    pub study_rpm_min: f64,
+    /// Parameter study: highest engine speed (rpm).
+    pub study_rpm_max: f64,
+    /// Parameter study: number of speeds.
+    pub study_points: usize,
+    /// Parameter study under `--quick`: number of speeds.
+    pub quick_study_points: usize,
+    /// Steady state: relative change of the per-revolution peak.
+    pub steady_tol: f64,
+    /// Steady state: consecutive revolutions within the tolerance.
+    pub steady_revolutions: usize,
+    /// Steady state: longest simulated time (s).
+    pub steady_t_max_s: f64,
+    /// Run-up ramp under `--quick` (s).
+    pub quick_t_ramp_s: f64,
+    /// Settle time under `--quick` (s).
+    pub quick_t_settle_s: f64,
+    /// Fig. 4: width of the speed bins (rpm).
+    pub fig4_bin_rpm: f64,
+    /// Table I: number of local optima of models No. 2 and 3 besides G.
+    pub local_points: usize,
+}
+
+impl Default for ReproduceConfig {
+    fn default() -> Self {
+        ReproduceConfig {
+            budget: 300,
+            quick_budget: 40,
+            seed: 1,
+            study_rpm_min: 500.0,
+            study_rpm_max: 5000.0,
+            study_points: 19,
+            quick_study_points: 4,
+            steady_tol: 2e-3,
+            steady_revolutions: 3,
+            steady_t_max_s: 3.0,
+            quick_t_ramp_s: 1.0,
+            quick_t_settle_s: 0.2,
+            fig4_bin_rpm: 50.0,
+            local_points: 4,
         }
     }
 }
@@ -284,6 +341,8 @@ pub struct Config {
     pub objective: ObjectiveConfig,
     /// The integrator.
     pub integrator: IntegratorConfig,
+    /// The studies.
+    pub reproduce: ReproduceConfig,
 }
 
 impl Config {
@@ -342,7 +401,13 @@ impl Config {
             0.1,
             false,
         )?;
-        ParamError::check("integrator.h_max_s", self.integrator.h_max_s, 0.0, 0.1, true)?;
+        ParamError::check(
+            "integrator.h_max_s",
+            self.integrator.h_max_s,
+            0.0,
+            0.1,
+            true,
+        )?;
         ParamError::check(
             "integrator.rk4_step_s",
             self.integrator.rk4_step_s,
@@ -350,7 +415,74 @@ impl Config {
             1e-2,
             false,
         )?;
+        let r = &self.reproduce;
+        let count = |name: &'static str, v: u64, lo: f64, hi: f64| {
+            ParamError::check(name, v as f64, lo, hi, false)
+        };
+        count("reproduce.budget", r.budget, 1.0, 1e6)?;
+        count("reproduce.quick_budget", r.quick_budget, 1.0, 1e6)?;
+        ParamError::check(
+            "reproduce.study_rpm_min",
+            r.study_rpm_min,
+            0.0,
+            20_000.0,
+            true,
+        )?;
+        ParamError::check(
+            "reproduce.study_rpm_max",
+            r.study_rpm_max,
+            r.study_rpm_min,
+            20_000.0,
+            false,
+        )?;
+        count("reproduce.study_points", r.study_points as u64, 1.0, 1000.0)?;
+        count(
+            "reproduce.quick_study_points",
+            r.quick_study_points as u64,
+            1.0,
+            1000.0,
+        )?;
+        ParamError::check("reproduce.steady_tol", r.steady_tol, 0.0, 0.5, true)?;
+        count(
+            "reproduce.steady_revolutions",
+            r.steady_revolutions as u64,
+            1.0,
+            1000.0,
+        )?;
+        ParamError::check(
+            "reproduce.steady_t_max_s",
+            r.steady_t_max_s,
+            0.0,
+            600.0,
+            true,
+        )?;
+        ParamError::check(
+            "reproduce.quick_t_ramp_s",
+            r.quick_t_ramp_s,
+            0.0,
+            3600.0,
+            true,
+        )?;
+        ParamError::check(
+            "reproduce.quick_t_settle_s",
+            r.quick_t_settle_s,
+            0.0,
+            3600.0,
+            false,
+        )?;
+        ParamError::check("reproduce.fig4_bin_rpm", r.fig4_bin_rpm, 0.0, 5000.0, true)?;
+        count("reproduce.local_points", r.local_points as u64, 0.0, 7.0)?;
         Ok(())
+    }
+
+    /// The configuration `--quick` runs with: shorter run-up, smaller budgets.
+    pub fn quick(&self) -> Config {
+        let mut c = self.clone();
+        c.run_up.t_ramp_s = self.reproduce.quick_t_ramp_s;
+        c.run_up.t_settle_s = self.reproduce.quick_t_settle_s;
+        c.reproduce.budget = self.reproduce.quick_budget;
+        c.reproduce.study_points = self.reproduce.quick_study_points;
+        c
     }
 
     /// The objective's sampling window over the run-up.
@@ -379,6 +511,11 @@ impl Config {
         profile: SpeedProfile<f64>,
         vertical: &OrderCoeffs<f64>,
     ) -> Result<SingleMount<f64>, ParamError> {
-        SingleMount::new(hem, self.single.mass_kg, self.single_forcing(vertical), profile)
+        SingleMount::new(
+            hem,
+            self.single.mass_kg,
+            self.single_forcing(vertical),
+            profile,
+        )
     }
 }

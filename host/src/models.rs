@@ -86,6 +86,60 @@ pub struct Evaluation {
     pub stats: Stats,
 }
 
+/// The configured integrator, whichever it is.
+#[derive(Debug, Clone, Copy)]
+pub enum AnyIntegrator<const N: usize> {
+    /// Rosenbrock 2(3).
+    Rosenbrock23(Rosenbrock23<f64, N>),
+    /// Dormand–Prince 5(4).
+    Dopri5(Dopri5<f64, N>),
+    /// RK4.
+    Rk4(Rk4<f64>),
+}
+
+impl<const N: usize> AnyIntegrator<N> {
+    /// The integrator `cfg` asks for, with absolute tolerances `atol`.
+    pub fn from_config(cfg: &Config, atol: [f64; N]) -> Self {
+        let ic = &cfg.integrator;
+        let tol = Tolerances::new(ic.rtol, atol, 1e-14, ic.h_max_s);
+        match ic.method {
+            Method::Rosenbrock23 => AnyIntegrator::Rosenbrock23(Rosenbrock23::adaptive(tol)),
+            Method::Dopri5 => AnyIntegrator::Dopri5(Dopri5::new(tol)),
+            Method::Rk4 => AnyIntegrator::Rk4(Rk4::new(ic.rk4_step_s)),
+        }
+    }
+}
+
+impl<const N: usize> Integrator<f64, N> for AnyIntegrator<N> {
+    fn advance<S: hemopt_core::ode::System<f64, N>>(
+        &mut self,
+        sys: &S,
+        t: &mut f64,
+        y: &mut [f64; N],
+        t_end: f64,
+    ) -> Result<(), hemopt_core::OdeError> {
+        match self {
+            AnyIntegrator::Rosenbrock23(i) => i.advance(sys, t, y, t_end),
+            AnyIntegrator::Dopri5(i) => i.advance(sys, t, y, t_end),
+            AnyIntegrator::Rk4(i) => i.advance(sys, t, y, t_end),
+        }
+    }
+    fn stats(&self) -> Stats {
+        match self {
+            AnyIntegrator::Rosenbrock23(i) => i.stats(),
+            AnyIntegrator::Dopri5(i) => Integrator::<f64, N>::stats(i),
+            AnyIntegrator::Rk4(i) => Integrator::<f64, N>::stats(i),
+        }
+    }
+    fn reset(&mut self) {
+        match self {
+            AnyIntegrator::Rosenbrock23(i) => i.reset(),
+            AnyIntegrator::Dopri5(i) => Integrator::<f64, N>::reset(i),
+            AnyIntegrator::Rk4(i) => Integrator::<f64, N>::reset(i),
+        }
+    }
+}
+
 /// Run `model` with the configured integrator, sampling `window`.
 pub fn run_objective<M: Model<f64, N>, const N: usize>(
     cfg: &Config,
@@ -94,26 +148,9 @@ pub fn run_objective<M: Model<f64, N>, const N: usize>(
     window: &Window<f64>,
     names: &'static [&'static str],
 ) -> Result<Evaluation, HemoptError> {
-    let ic = &cfg.integrator;
-    let (acc, stats) = match ic.method {
-        Method::Rosenbrock23 => {
-            let mut integ =
-                Rosenbrock23::adaptive(Tolerances::new(ic.rtol, atol, 1e-14, ic.h_max_s));
-            let acc = band_limited_mean_square(model, &mut integ, window);
-            (acc, integ.stats())
-        }
-        Method::Dopri5 => {
-            let mut integ = Dopri5::new(Tolerances::new(ic.rtol, atol, 1e-14, ic.h_max_s));
-            let acc = band_limited_mean_square(model, &mut integ, window);
-            (acc, Integrator::<f64, N>::stats(&integ))
-        }
-        Method::Rk4 => {
-            let mut integ = Rk4::new(ic.rk4_step_s);
-            let acc = band_limited_mean_square(model, &mut integ, window);
-            (acc, Integrator::<f64, N>::stats(&integ))
-        }
-    };
-    let acc = acc.map_err(|e| HemoptError::sim(e, names))?;
+    let mut integ = AnyIntegrator::from_config(cfg, atol);
+    let acc = band_limited_mean_square(model, &mut integ, window)
+        .map_err(|e| HemoptError::sim(e, names))?;
     let objective = acc.mean_square();
     if !objective.is_finite() {
         return Err(HemoptError::sim(
@@ -127,7 +164,7 @@ pub fn run_objective<M: Model<f64, N>, const N: usize>(
     Ok(Evaluation {
         objective,
         peak: acc.peak(),
-        stats,
+        stats: integ.stats(),
     })
 }
 
@@ -140,25 +177,9 @@ pub fn run_samples<M: Model<f64, N>, F: FnMut(f64, &[f64; N]), const N: usize>(
     names: &'static [&'static str],
     f: F,
 ) -> Result<Stats, HemoptError> {
-    let ic = &cfg.integrator;
-    let r = match ic.method {
-        Method::Rosenbrock23 => {
-            let mut integ =
-                Rosenbrock23::adaptive(Tolerances::new(ic.rtol, atol, 1e-14, ic.h_max_s));
-            simulate_sampled(model, &mut integ, window, f).map(|_| integ.stats())
-        }
-        Method::Dopri5 => {
-            let mut integ = Dopri5::new(Tolerances::new(ic.rtol, atol, 1e-14, ic.h_max_s));
-            simulate_sampled(model, &mut integ, window, f)
-                .map(|_| Integrator::<f64, N>::stats(&integ))
-        }
-        Method::Rk4 => {
-            let mut integ = Rk4::new(ic.rk4_step_s);
-            simulate_sampled(model, &mut integ, window, f)
-                .map(|_| Integrator::<f64, N>::stats(&integ))
-        }
-    };
-    r.map_err(|e| HemoptError::sim(e, names))
+    let mut integ = AnyIntegrator::from_config(cfg, atol);
+    simulate_sampled(model, &mut integ, window, f).map_err(|e| HemoptError::sim(e, names))?;
+    Ok(integ.stats())
 }
 
 /// The vertical engine force of eq. (11) (paper x axis, upward).
@@ -179,6 +200,57 @@ pub fn single_model(
     Ok(cfg.single_model(hem, profile, &vertical_engine_force(cfg))?)
 }
 
+/// Something to do with a model whatever its state size: the way to be generic
+/// over the three models, whose state arrays have different lengths.
+pub trait ModelVisitor {
+    /// The result.
+    type Out;
+    /// Work on `model`, with its absolute tolerances and state names.
+    fn visit<M: Model<f64, N> + Sync, const N: usize>(
+        self,
+        model: &M,
+        atol: [f64; N],
+        names: &'static [&'static str],
+    ) -> Result<Self::Out, HemoptError>;
+}
+
+/// Build model `kind` for `design` over `profile` and hand it to `v`.
+pub fn visit_model<V: ModelVisitor>(
+    cfg: &Config,
+    kind: ModelKind,
+    design: &DesignRatios<f64>,
+    profile: SpeedProfile<f64>,
+    v: V,
+) -> Result<V::Out, HemoptError> {
+    match kind {
+        ModelKind::Single => {
+            let m = single_model(cfg, design, profile)?;
+            let atol = m.atol(X_REF, cfg.integrator.atol_frac);
+            v.visit::<_, SINGLE_STATES>(&m, atol, &SINGLE_STATE_NAMES)
+        }
+        ModelKind::Powertrain | ModelKind::Full => {
+            crate::wiring::visit_vehicle(cfg, kind, design, profile, v)
+        }
+    }
+}
+
+struct ObjectiveVisitor<'a> {
+    cfg: &'a Config,
+    window: Window<f64>,
+}
+
+impl ModelVisitor for ObjectiveVisitor<'_> {
+    type Out = Evaluation;
+    fn visit<M: Model<f64, N> + Sync, const N: usize>(
+        self,
+        model: &M,
+        atol: [f64; N],
+        names: &'static [&'static str],
+    ) -> Result<Evaluation, HemoptError> {
+        run_objective(self.cfg, model, atol, &self.window, names)
+    }
+}
+
 /// The objective of `kind` for `design` on the configured run-up.
 pub fn evaluate(
     cfg: &Config,
@@ -187,12 +259,5 @@ pub fn evaluate(
 ) -> Result<Evaluation, HemoptError> {
     let window = cfg.window()?;
     let profile = cfg.run_up.profile()?;
-    match kind {
-        ModelKind::Single => {
-            let m = single_model(cfg, design, profile)?;
-            let atol = m.atol(X_REF, cfg.integrator.atol_frac);
-            run_objective::<_, SINGLE_STATES>(cfg, &m, atol, &window, &SINGLE_STATE_NAMES)
-        }
-        ModelKind::Powertrain | ModelKind::Full => crate::wiring::evaluate_vehicle(cfg, kind, design, profile, &window),
-    }
+    visit_model(cfg, kind, design, profile, ObjectiveVisitor { cfg, window })
 }

@@ -121,7 +121,9 @@ where
             .build_cartesian_2d((x0..x1).log_scale(), y0..y1)
             .map_err(draw_err)?);
     } else {
-        finish!(builder.build_cartesian_2d(x0..x1, y0..y1).map_err(draw_err)?);
+        finish!(builder
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(draw_err)?);
     }
     Ok(())
 }

@@ -6,7 +6,7 @@ use hemopt_core::objective::Window;
 
 use crate::config::Config;
 use crate::error::HemoptError;
-use crate::models::{Evaluation, ModelKind};
+use crate::models::ModelKind;
 
 /// The vertical engine force of eq. (11) (paper x axis, upward).
 pub fn vertical_engine_force(_cfg: &Config) -> OrderCoeffs<f64> {
@@ -20,14 +20,14 @@ pub fn vertical_engine_force(_cfg: &Config) -> OrderCoeffs<f64> {
     }
 }
 
-/// Objective of models No. 1 and No. 2.
-pub fn evaluate_vehicle(
+/// Build vehicle model `kind` (No. 1 or No. 2) and hand it to `v`.
+pub fn visit_vehicle<V: crate::models::ModelVisitor>(
     _cfg: &Config,
     kind: ModelKind,
     _design: &DesignRatios<f64>,
     _profile: SpeedProfile<f64>,
-    _window: &Window<f64>,
-) -> Result<Evaluation, HemoptError> {
+    _v: V,
+) -> Result<V::Out, HemoptError> {
     Err(HemoptError::Input {
         field: "--model".into(),
         message: format!("model {} is not available in this build", kind.number()),

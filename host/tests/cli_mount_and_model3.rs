@@ -1,6 +1,8 @@
 //! The command line on the mount and model No. 3: published behaviour and
 //! error paths.
 
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // test code may fail loudly
+
 use std::process::Command;
 
 fn hemopt(args: &[&str]) -> (i32, String, String) {

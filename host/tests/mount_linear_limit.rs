@@ -1,5 +1,7 @@
 //! The time-domain dynamic stiffness against closed forms in the linear limit.
 
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // test code may fail loudly
+
 use hemopt::dynstiff::{measure, DynStiffSettings};
 use hemopt_core::hem::{Decoupler, HemParams, HemRaw};
 use num_complex::Complex64 as C;
@@ -38,6 +40,7 @@ fn closed_form_locked(p: &HemRaw<f64>, f: f64) -> C {
 /// Independent frequency-domain solution of the linearized eqs. (1)–(7) with a
 /// free linear decoupler and the bell plate: unknowns [P_b, P_1, P_2, Q_b, Q_i, Q_d]
 /// for X_e = 1, by complex Gaussian elimination.
+#[allow(clippy::needless_range_loop)] // elimination reads best with indices
 fn phasor_free_with_bell(p: &HemRaw<f64>, f: f64) -> C {
     let w = 2.0 * std::f64::consts::PI * f;
     let j = C::new(0.0, 1.0);
@@ -55,17 +58,12 @@ fn phasor_free_with_bell(p: &HemRaw<f64>, f: f64) -> C {
         [z, -o, o, z, z, p.r_d + jw * p.i_d],
         [o, -o, z, p.r_b + jw * p.i_b, z, z],
     ];
-    let mut b = [
-        bp * jw,
-        up * jw,
-        z,
-        z,
-        z,
-        -(p.r_b * p.a_b * jw),
-    ];
+    let mut b = [bp * jw, up * jw, z, z, z, -(p.r_b * p.a_b * jw)];
     // Gaussian elimination with partial pivoting.
     for k in 0..6 {
-        let piv = (k..6).max_by(|&x, &y| a[x][k].norm().total_cmp(&a[y][k].norm())).unwrap();
+        let piv = (k..6)
+            .max_by(|&x, &y| a[x][k].norm().total_cmp(&a[y][k].norm()))
+            .unwrap();
         a.swap(k, piv);
         b.swap(k, piv);
         for i in k + 1..6 {

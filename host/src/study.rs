@@ -1,0 +1,424 @@
+//! The paper's studies: the optimization of each model (Section IV), the
+//! parameter study of Fig. 3 (Section III), Table I and Fig. 4 (Section V).
+
+use hemopt_core::excitation::SpeedProfile;
+use hemopt_core::hem::{DesignRatios, N_DESIGN, RATIO_MAX, RATIO_MIN};
+use hemopt_core::objective::{improvement_percent, BandLimitedMeanSquare, Biquad, Model, Window};
+use hemopt_core::ode::Integrator;
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::config::Config;
+use crate::dts_driver::{minimize_fallible, DriverOptions};
+use crate::error::HemoptError;
+use crate::models::{self, AnyIntegrator, ModelKind, ModelVisitor};
+
+/// A design with its objective and improvement over the baseline.
+#[derive(Debug, Clone, Copy, Serialize, PartialEq)]
+pub struct DesignResult {
+    /// Ratios K_r, C_1, I_i, R_i, C_b.
+    pub ratios: [f64; N_DESIGN],
+    /// The objective in the model it was optimized in.
+    pub objective: f64,
+    /// Improvement over the baseline in that model (%).
+    pub improvement_percent: f64,
+}
+
+/// The outcome of `hemopt optimize`.
+#[derive(Debug, Clone, Serialize)]
+pub struct OptimizeReport {
+    /// Model number.
+    pub model: u8,
+    /// Objective of the baseline design.
+    pub baseline_objective: f64,
+    /// The global optimum found.
+    pub global: DesignResult,
+    /// Distinct local optima, best first, pairwise ≥ `d_min` apart (the first is
+    /// the global optimum).
+    pub local_optima: Vec<DesignResult>,
+    /// Objective evaluations.
+    pub evaluations: u64,
+    /// Why DTS stopped.
+    pub termination: &'static str,
+    /// Evaluations that failed (counted as worst).
+    pub failed_evaluations: u64,
+    /// Seed of the run.
+    pub seed: u64,
+    /// Minimum distance between reported optima (ratio units, eq. (32)).
+    pub d_min: f64,
+}
+
+/// Run DTS on model `kind` with `budget` evaluations.
+pub fn optimize(
+    cfg: &Config,
+    kind: ModelKind,
+    budget: u64,
+    seed: u64,
+    progress: bool,
+) -> Result<OptimizeReport, HemoptError> {
+    let base = models::evaluate(cfg, kind, &DesignRatios::baseline())?.objective;
+    let mut opts = DriverOptions::for_dimension(N_DESIGN);
+    opts.config.budget = budget;
+    opts.progress = progress;
+    let d_min = opts.config.elite_separation;
+    let f = |x: &[f64; N_DESIGN]| -> Result<f64, HemoptError> {
+        let d = DesignRatios::new(*x)?;
+        Ok(models::evaluate(cfg, kind, &d)?.objective)
+    };
+    let out = minimize_fallible(f, [RATIO_MIN; N_DESIGN], [RATIO_MAX; N_DESIGN], &opts, seed)?;
+    let result = |x: [f64; N_DESIGN], j: f64| DesignResult {
+        ratios: x,
+        objective: j,
+        improvement_percent: improvement_percent(base, j),
+    };
+    Ok(OptimizeReport {
+        model: kind.number(),
+        baseline_objective: base,
+        global: result(out.best.x, out.best.f),
+        local_optima: out.local_optima.iter().map(|p| result(p.x, p.f)).collect(),
+        evaluations: out.evaluations,
+        termination: out.termination.as_str(),
+        failed_evaluations: out.non_finite,
+        seed,
+        d_min: opts.config.elite_separation.max(d_min),
+    })
+}
+
+// ---------------------------------------------------------------------------------
+// Steady state at constant speed (Fig. 3)
+// ---------------------------------------------------------------------------------
+
+/// The steady-state peak of a model's band-limited output at constant speed.
+#[derive(Debug, Clone, Copy, Serialize, PartialEq)]
+pub struct SteadyPeak {
+    /// Engine speed (rpm).
+    pub rpm: f64,
+    /// Peak |signal| over the last revolution, after the 0–cutoff band limit.
+    pub peak: f64,
+    /// Revolutions simulated.
+    pub revolutions: usize,
+    /// Whether the steadiness criterion was met before the time limit.
+    pub steady: bool,
+}
+
+/// Settings of the steady-state detection.
+#[derive(Debug, Clone, Copy)]
+pub struct SteadySettings {
+    /// Relative change of the per-revolution peak that counts as steady.
+    pub tol: f64,
+    /// Consecutive steady revolutions required.
+    pub revolutions: usize,
+    /// Longest simulated time (s).
+    pub t_max: f64,
+}
+
+struct SteadyVisitor<'a> {
+    cfg: &'a Config,
+    rpm: f64,
+    settings: SteadySettings,
+}
+
+impl ModelVisitor for SteadyVisitor<'_> {
+    type Out = SteadyPeak;
+    fn visit<M: Model<f64, N> + Sync, const N: usize>(
+        self,
+        model: &M,
+        atol: [f64; N],
+        names: &'static [&'static str],
+    ) -> Result<SteadyPeak, HemoptError> {
+        let fs = self.cfg.objective.sample_rate_hz;
+        let mut filter = Biquad::butterworth_lowpass(self.cfg.objective.cutoff_hz, fs);
+        let mut integ = AnyIntegrator::from_config(self.cfg, atol);
+        let mut y = model.initial_state();
+        let mut t = 0.0;
+        let rev = 60.0 / self.rpm;
+        // Samples per revolution: at least the configured rate, at least 32.
+        let per_rev = ((rev * fs).ceil() as usize).max(32);
+        let dt = rev / per_rev as f64;
+        let mut prev = f64::NAN;
+        let mut run = 0;
+        let mut k = 0usize;
+        let mut revs = 0;
+        let mut peak = 0.0;
+        let mut steady = false;
+        while (revs as f64) * rev < self.settings.t_max {
+            peak = 0.0f64;
+            for _ in 0..per_rev {
+                k += 1;
+                let tk = k as f64 * dt;
+                integ
+                    .advance(model, &mut t, &mut y, tk)
+                    .map_err(|e| HemoptError::sim(e, names))?;
+                let v = filter.push(model.output(tk, &y));
+                peak = peak.max(v.abs());
+            }
+            revs += 1;
+            if (peak - prev).abs() <= self.settings.tol * peak.max(f64::MIN_POSITIVE) {
+                run += 1;
+            } else {
+                run = 0;
+            }
+            prev = peak;
+            if run >= self.settings.revolutions {
+                steady = true;
+                break;
+            }
+        }
+        Ok(SteadyPeak {
+            rpm: self.rpm,
+            peak,
+            revolutions: revs,
+            steady,
+        })
+    }
+}
+
+/// Steady-state peak of model `kind` with `design` at `rpm`.
+pub fn steady_peak(
+    cfg: &Config,
+    kind: ModelKind,
+    design: &DesignRatios<f64>,
+    rpm: f64,
+    settings: SteadySettings,
+) -> Result<SteadyPeak, HemoptError> {
+    let profile = SpeedProfile::constant(rpm)?;
+    models::visit_model(
+        cfg,
+        kind,
+        design,
+        profile,
+        SteadyVisitor { cfg, rpm, settings },
+    )
+}
+
+/// The twelve HEM parameters of the parameter study (seed Section III).
+pub const STUDY_PARAMETERS: [&str; 12] = [
+    "K_r", "C_r", "C_1", "C_2", "I_i", "R_i", "I_d", "R_d", "C_b", "I_b", "R_b", "A_b",
+];
+
+/// A configuration with parameter `name` multiplied by `factor`.
+pub fn scaled_parameter(cfg: &Config, name: &str, factor: f64) -> Result<Config, HemoptError> {
+    let mut c = cfg.clone();
+    let h = &mut c.hem;
+    let slot = match name {
+        "K_r" => &mut h.k_r,
+        "C_r" => &mut h.c_r,
+        "C_1" => &mut h.c_1,
+        "C_2" => &mut h.c_2,
+        "I_i" => &mut h.i_i,
+        "R_i" => &mut h.r_i,
+        "I_d" => &mut h.i_d,
+        "R_d" => &mut h.r_d,
+        "C_b" => &mut h.c_b,
+        "I_b" => &mut h.i_b,
+        "R_b" => &mut h.r_b,
+        "A_b" => &mut h.a_b,
+        other => {
+            return Err(HemoptError::Input {
+                field: "parameter".into(),
+                message: format!(
+                    "`{other}` is not a HEM parameter; allowed: {}",
+                    STUDY_PARAMETERS.join(", ")
+                ),
+            })
+        }
+    };
+    *slot *= factor;
+    c.validate()?;
+    Ok(c)
+}
+
+/// One curve of Fig. 3: steady-state peak versus speed for a parameter factor.
+#[derive(Debug, Clone, Serialize)]
+pub struct StudyCurve {
+    /// Parameter name.
+    pub parameter: String,
+    /// Factor on the baseline value (0.5, 1 or 2).
+    pub factor: f64,
+    /// Points (rpm, peak).
+    pub points: Vec<SteadyPeak>,
+}
+
+/// Influence of one parameter: mean over the grid of |peak(×2) − peak(×0.5)| / peak(×1).
+#[derive(Debug, Clone, Serialize)]
+pub struct Influence {
+    /// Parameter name.
+    pub parameter: String,
+    /// Mean relative change of the peak between ×0.5 and ×2.
+    pub influence: f64,
+}
+
+/// Settings of the parameter study.
+#[derive(Debug, Clone)]
+pub struct StudySettings {
+    /// Engine speeds (rpm).
+    pub rpms: Vec<f64>,
+    /// Factors on each parameter.
+    pub factors: Vec<f64>,
+    /// Steady-state detection.
+    pub steady: SteadySettings,
+    /// Parameters studied.
+    pub parameters: Vec<String>,
+}
+
+/// The parameter study of Fig. 3 on model No. 1: curves and a ranking.
+pub fn parameter_study(
+    cfg: &Config,
+    s: &StudySettings,
+) -> Result<(Vec<StudyCurve>, Vec<Influence>), HemoptError> {
+    // Every (parameter, factor, rpm) is independent: one flat parallel map, with
+    // the baseline computed once.
+    let base_cfg = cfg.clone();
+    let mut jobs: Vec<(String, f64, f64)> = Vec::new();
+    for p in &s.parameters {
+        for &f in &s.factors {
+            if f != 1.0 {
+                for &r in &s.rpms {
+                    jobs.push((p.clone(), f, r));
+                }
+            }
+        }
+    }
+    let design = DesignRatios::baseline();
+    let base: Vec<SteadyPeak> = s
+        .rpms
+        .par_iter()
+        .map(|&r| steady_peak(&base_cfg, ModelKind::Full, &design, r, s.steady))
+        .collect::<Result<_, _>>()?;
+    let results: Vec<SteadyPeak> = jobs
+        .par_iter()
+        .map(|(p, f, r)| {
+            let c = scaled_parameter(cfg, p, *f)?;
+            steady_peak(&c, ModelKind::Full, &design, *r, s.steady)
+        })
+        .collect::<Result<_, _>>()?;
+    let mut curves = Vec::new();
+    let mut ranking = Vec::new();
+    let mut it = results.into_iter();
+    for p in &s.parameters {
+        let mut by_factor: Vec<(f64, Vec<SteadyPeak>)> = Vec::new();
+        for &f in &s.factors {
+            let pts = if f == 1.0 {
+                base.clone()
+            } else {
+                it.by_ref().take(s.rpms.len()).collect()
+            };
+            by_factor.push((f, pts));
+        }
+        let lo = by_factor.iter().find(|(f, _)| *f < 1.0);
+        let hi = by_factor.iter().find(|(f, _)| *f > 1.0);
+        let influence = match (lo, hi) {
+            (Some((_, a)), Some((_, b))) => {
+                let n = base.len().max(1) as f64;
+                a.iter()
+                    .zip(b)
+                    .zip(&base)
+                    .map(|((x, y), z)| (y.peak - x.peak).abs() / z.peak.max(f64::MIN_POSITIVE))
+                    .sum::<f64>()
+                    / n
+            }
+            _ => 0.0,
+        };
+        ranking.push(Influence {
+            parameter: p.clone(),
+            influence,
+        });
+        for (f, pts) in by_factor {
+            curves.push(StudyCurve {
+                parameter: p.clone(),
+                factor: f,
+                points: pts,
+            });
+        }
+    }
+    ranking.sort_by(|a, b| b.influence.total_cmp(&a.influence));
+    Ok((curves, ranking))
+}
+
+// ---------------------------------------------------------------------------------
+// Run-up response versus speed (Fig. 4)
+// ---------------------------------------------------------------------------------
+
+/// Band-limited output of a model over the run-up, reduced to speed bins.
+#[derive(Debug, Clone, Serialize)]
+pub struct RunUpCurve {
+    /// Bin centres (rpm).
+    pub rpm: Vec<f64>,
+    /// Peak |signal| in each bin.
+    pub peak: Vec<f64>,
+    /// RMS of the signal in each bin.
+    pub rms: Vec<f64>,
+    /// Band-limited mean square over the run-up (the objective).
+    pub objective: f64,
+}
+
+struct RunUpVisitor<'a> {
+    cfg: &'a Config,
+    profile: SpeedProfile<f64>,
+    window: Window<f64>,
+    bin_rpm: f64,
+}
+
+impl ModelVisitor for RunUpVisitor<'_> {
+    type Out = RunUpCurve;
+    fn visit<M: Model<f64, N> + Sync, const N: usize>(
+        self,
+        model: &M,
+        atol: [f64; N],
+        names: &'static [&'static str],
+    ) -> Result<RunUpCurve, HemoptError> {
+        let rc = &self.cfg.run_up;
+        let nb = (((rc.rpm_end - rc.rpm_start) / self.bin_rpm).ceil() as usize).max(1);
+        let mut peak = vec![0.0f64; nb];
+        let mut sum = vec![0.0f64; nb];
+        let mut cnt = vec![0usize; nb];
+        let mut acc = BandLimitedMeanSquare::new(&self.window);
+        let profile = self.profile;
+        let t_settle = rc.t_settle_s;
+        models::run_samples(self.cfg, model, atol, &self.window, names, |t, y| {
+            let v = acc.push(t, model.output(t, y));
+            if t >= t_settle {
+                let b = ((profile.rpm(t) - rc.rpm_start) / self.bin_rpm) as usize;
+                let b = b.min(nb - 1);
+                peak[b] = peak[b].max(v.abs());
+                sum[b] += v * v;
+                cnt[b] += 1;
+            }
+        })?;
+        Ok(RunUpCurve {
+            rpm: (0..nb)
+                .map(|b| rc.rpm_start + (b as f64 + 0.5) * self.bin_rpm)
+                .collect(),
+            peak,
+            rms: sum
+                .iter()
+                .zip(&cnt)
+                .map(|(s, &c)| if c > 0 { (s / c as f64).sqrt() } else { 0.0 })
+                .collect(),
+            objective: acc.mean_square(),
+        })
+    }
+}
+
+/// The run-up response of model `kind` with `design`, binned by `bin_rpm`.
+pub fn run_up_curve(
+    cfg: &Config,
+    kind: ModelKind,
+    design: &DesignRatios<f64>,
+    bin_rpm: f64,
+) -> Result<RunUpCurve, HemoptError> {
+    let profile = cfg.run_up.profile()?;
+    let window = cfg.window()?;
+    models::visit_model(
+        cfg,
+        kind,
+        design,
+        profile,
+        RunUpVisitor {
+            cfg,
+            profile,
+            window,
+            bin_rpm,
+        },
+    )
+}
