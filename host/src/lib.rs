@@ -13,6 +13,7 @@ pub mod dynstiff;
 pub mod engine;
 pub mod error;
 pub mod models;
+pub mod modes;
 pub mod output;
 pub mod plot;
 pub mod vehicle;

@@ -1,0 +1,254 @@
+//! Mechanical data of models No. 1 and No. 2, with the baseline as default.
+//!
+//! Every position, stiffness and damping is given in the NVHteam data frame
+//! (x rearward, y right, z up) as in `baseline-parameters.md`; the models map them
+//! to the paper's frame. The mount fluid is not here: it is the core's
+//! [`HemParams`](hemopt_core::hem::HemParams), the same for all three mounts.
+//!
+//! TOML shape (every table optional; a given `mounts` array must hold three mounts):
+//!
+//! ```toml
+//! [powertrain]
+//! mass_kg = 139.5
+//! inertia_kg_m2 = [[8.493, -1.187, -0.368], [-1.187, 3.505, 1.476], [-0.368, 1.476, 7.147]]
+//! [[powertrain.mounts]]
+//! name = "engine side (HEM)"
+//! position_m = [-0.0135, 0.389, 0.203]
+//! stiffness_n_per_m = [91e3, 200e3, 512.95e3]
+//! damping_n_s_per_m = [48.3, 106.1, 198.0]
+//! axis_angle_deg = 90.0
+//! hydraulic = true
+//! # … two more
+//! [body]
+//! mass_kg = 868.0
+//! roll_inertia_kg_m2 = 235.0
+//! pitch_inertia_kg_m2 = 920.0
+//! engine_cg_m = [-0.807, -0.154, 0.312]
+//! seat_m = [-0.10, -0.37, 0.05]
+//! [suspension.front]
+//! position_x_m = -1.40
+//! half_track_m = 0.72
+//! unsprung_mass_kg = 29.5
+//! spring_n_per_m = 20580.0
+//! damper_n_s_per_m = 3200.0
+//! tyre_n_per_m = 200000.0
+//! [suspension.rear]
+//! position_x_m = 1.40
+//! # …
+//! ```
+
+use serde::{Deserialize, Serialize};
+
+/// Models No. 1 and No. 2: powertrain, body, suspension.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct VehicleConfig {
+    /// The engine and its mounts (model No. 2 uses only this).
+    pub powertrain: PowertrainConfig,
+    /// The sprung body.
+    pub body: BodyConfig,
+    /// Suspensions, wheels and tyres.
+    pub suspension: SuspensionConfig,
+}
+
+/// The engine as a rigid body on three mounts.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PowertrainConfig {
+    /// Engine mass (kg). Source: NVHteam `Hydraulic/InputParameters.m` (baseline §3.1).
+    pub mass_kg: f64,
+    /// Inertia tensor about the engine CG, NVHteam frame (kg·m²). Source: §3.1.
+    pub inertia_kg_m2: [[f64; 3]; 3],
+    /// The three mounts.
+    pub mounts: [MountConfig; 3],
+}
+
+fn yes() -> bool {
+    true
+}
+fn vertical() -> f64 {
+    90.0
+}
+
+/// One mount: position and rubber per direction; the fluid is the core's.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MountConfig {
+    /// A label.
+    #[serde(default)]
+    pub name: String,
+    /// Mount point relative to the engine CG, NVHteam frame (m).
+    pub position_m: [f64; 3],
+    /// Rubber stiffness along NVHteam x, y, z (N/m); scaled by the design ratio K_r.
+    pub stiffness_n_per_m: [f64; 3],
+    /// Rubber damping along NVHteam x, y, z (N·s/m).
+    pub damping_n_s_per_m: [f64; 3],
+    /// Angle α of the mount axis to the paper's y axis (longitudinal) in the
+    /// paper's x–y (vertical–longitudinal) plane (deg); 90 = vertical. Estimate.
+    #[serde(default = "vertical")]
+    pub axis_angle_deg: f64,
+    /// Whether the mount carries the HEM fluid (false: rubber only).
+    #[serde(default = "yes")]
+    pub hydraulic: bool,
+}
+
+impl Default for PowertrainConfig {
+    /// Baseline §3.1 (NVHteam HEM study set) with three HEMs: rubber of mount 1 from
+    /// §1.1, of mounts 2 and 3 from §1.7, damping by the recommended
+    /// `c ≈ 5.3e-4 s·k` (§1.7, §6) except mount 1 vertical (198 N·s/m, source).
+    fn default() -> Self {
+        PowertrainConfig {
+            mass_kg: 139.5,
+            inertia_kg_m2: [
+                [8.493, -1.187, -0.368],
+                [-1.187, 3.505, 1.476],
+                [-0.368, 1.476, 7.147],
+            ],
+            mounts: [
+                MountConfig {
+                    name: "1 engine side".to_string(),
+                    position_m: [-0.0135, 0.389, 0.203],
+                    stiffness_n_per_m: [91e3, 200e3, 512.95e3],
+                    damping_n_s_per_m: [48.3, 106.1, 198.0],
+                    axis_angle_deg: 90.0,
+                    hydraulic: true,
+                },
+                MountConfig {
+                    name: "2 torque strut".to_string(),
+                    position_m: [0.424, -0.092, -0.175],
+                    stiffness_n_per_m: [147e3, 61e3, 140e3],
+                    damping_n_s_per_m: [78.0, 32.4, 74.3],
+                    axis_angle_deg: 90.0,
+                    hydraulic: true,
+                },
+                MountConfig {
+                    name: "3 gearbox side".to_string(),
+                    position_m: [-0.182, -0.454, -0.068],
+                    stiffness_n_per_m: [80e3, 156e3, 150e3],
+                    damping_n_s_per_m: [42.4, 82.8, 79.6],
+                    axis_angle_deg: 90.0,
+                    hydraulic: true,
+                },
+            ],
+        }
+    }
+}
+
+/// The sprung body (without the engine).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct BodyConfig {
+    /// Sprung mass without the engine (kg). Source: NVHteam "Ohadi's Data" (§2.1).
+    pub mass_kg: f64,
+    /// Roll inertia about the longitudinal axis (kg·m²). Source: §2.1.
+    pub roll_inertia_kg_m2: f64,
+    /// Pitch inertia about the lateral axis (kg·m²). Source: §2.1.
+    pub pitch_inertia_kg_m2: f64,
+    /// Engine CG relative to the body CG, NVHteam frame (m). Source: §2.1 (the code's
+    /// signs; the lateral sign is doubtful, §6).
+    pub engine_cg_m: [f64; 3],
+    /// Driver-seat point relative to the body CG, NVHteam frame (m). Estimate (§2.3).
+    pub seat_m: [f64; 3],
+}
+
+impl Default for BodyConfig {
+    fn default() -> Self {
+        BodyConfig {
+            mass_kg: 868.0,
+            roll_inertia_kg_m2: 235.0,
+            pitch_inertia_kg_m2: 920.0,
+            engine_cg_m: [-0.807, -0.154, 0.312],
+            seat_m: [-0.10, -0.37, 0.05],
+        }
+    }
+}
+
+/// One axle: two suspensions, two wheels, two tyres (left and right alike).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AxleConfig {
+    /// Axle position along NVHteam x from the body CG (m; front negative).
+    pub position_x_m: f64,
+    /// Half-track (m).
+    pub half_track_m: f64,
+    /// Unsprung mass per wheel (kg).
+    pub unsprung_mass_kg: f64,
+    /// Suspension stiffness per wheel (N/m).
+    pub spring_n_per_m: f64,
+    /// Suspension damping per wheel (N·s/m).
+    pub damper_n_s_per_m: f64,
+    /// Tyre stiffness per wheel (N/m).
+    pub tyre_n_per_m: f64,
+}
+
+/// Front and rear axles. Source: NVHteam "Ohadi's Data" (§2.1); a = b = 1.40 m is
+/// kept as sourced (§6).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SuspensionConfig {
+    /// Front axle.
+    pub front: AxleConfig,
+    /// Rear axle.
+    pub rear: AxleConfig,
+}
+
+impl Default for SuspensionConfig {
+    fn default() -> Self {
+        SuspensionConfig {
+            front: AxleConfig {
+                position_x_m: -1.40,
+                half_track_m: 0.72,
+                unsprung_mass_kg: 29.5,
+                spring_n_per_m: 20_580.0,
+                damper_n_s_per_m: 3200.0,
+                tyre_n_per_m: 200_000.0,
+            },
+            rear: AxleConfig {
+                position_x_m: 1.40,
+                half_track_m: 0.72,
+                unsprung_mass_kg: 27.5,
+                spring_n_per_m: 19_600.0,
+                damper_n_s_per_m: 1700.0,
+                tyre_n_per_m: 200_000.0,
+            },
+        }
+    }
+}
+
+/// One wheel station in the NVHteam frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WheelStation {
+    /// Longitudinal position (m).
+    pub x_m: f64,
+    /// Lateral position (m).
+    pub y_m: f64,
+    /// Unsprung mass (kg).
+    pub unsprung_mass: f64,
+    /// Suspension stiffness (N/m).
+    pub spring: f64,
+    /// Suspension damping (N·s/m).
+    pub damper: f64,
+    /// Tyre stiffness (N/m).
+    pub tyre: f64,
+}
+
+impl SuspensionConfig {
+    /// The four wheels in the baseline order: front-left, rear-left, rear-right,
+    /// front-right (left is NVHteam −y).
+    pub fn wheels(&self) -> [WheelStation; 4] {
+        let w = |a: &AxleConfig, side: f64| WheelStation {
+            x_m: a.position_x_m,
+            y_m: side * a.half_track_m,
+            unsprung_mass: a.unsprung_mass_kg,
+            spring: a.spring_n_per_m,
+            damper: a.damper_n_s_per_m,
+            tyre: a.tyre_n_per_m,
+        };
+        [
+            w(&self.front, -1.0),
+            w(&self.rear, -1.0),
+            w(&self.rear, 1.0),
+            w(&self.front, 1.0),
+        ]
+    }
+}

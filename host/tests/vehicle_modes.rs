@@ -1,0 +1,141 @@
+//! Natural frequencies of models No. 1 and No. 2 against baseline §5.2/§5.3, and
+//! the static mount loads of §5.2.
+
+#![allow(clippy::unwrap_used, clippy::panic)]
+
+use hemopt::modes::{modes, static_deflection, FluidTreatment, Mode};
+use hemopt::vehicle::config::VehicleConfig;
+use hemopt::vehicle::ModelKind;
+use hemopt_core::hem::{HemParams, HemRaw};
+
+fn hem() -> HemParams<f64> {
+    HemParams::new(HemRaw::baseline()).unwrap()
+}
+
+fn show(m: &[Mode]) -> String {
+    m.iter()
+        .map(|m| format!("{:7.3} Hz  {}\n", m.frequency_hz, m.description))
+        .collect()
+}
+
+fn within(f: f64, reference: f64, tol: f64) -> bool {
+    (f - reference).abs() <= tol * reference
+}
+
+#[test]
+fn powertrain_rubber_only_modes_match_the_baseline_within_ten_percent() {
+    let m = modes(
+        ModelKind::Powertrain,
+        &VehicleConfig::default(),
+        &hem(),
+        FluidTreatment::RubberOnly,
+    )
+    .unwrap();
+    println!("{}", show(&m));
+    let reference = [7.5, 8.6, 9.9, 11.5, 19.5, 21.3];
+    assert_eq!(m.len(), 6);
+    for (mode, r) in m.iter().zip(reference) {
+        assert!(
+            within(mode.frequency_hz, r, 0.10),
+            "{} vs {r}\n{}",
+            mode.frequency_hz,
+            show(&m)
+        );
+    }
+}
+
+#[test]
+fn full_vehicle_rubber_only_modes_match_the_baseline_within_ten_percent() {
+    let m = modes(
+        ModelKind::FullVehicle,
+        &VehicleConfig::default(),
+        &hem(),
+        FluidTreatment::RubberOnly,
+    )
+    .unwrap();
+    println!("{}", show(&m));
+    assert_eq!(m.len(), 13);
+    let find = |name: &str| {
+        m.iter()
+            .find(|x| x.participation[0].0 == name)
+            .unwrap_or_else(|| panic!("no mode dominated by {name}\n{}", show(&m)))
+            .frequency_hz
+    };
+    assert!(within(find("body heave"), 1.35, 0.10), "{}", show(&m));
+    assert!(within(find("body pitch"), 1.87, 0.10), "{}", show(&m));
+    assert!(within(find("body roll"), 1.94, 0.10), "{}", show(&m));
+    let hops: Vec<f64> = m
+        .iter()
+        .filter(|x| x.participation[0].0.starts_with("wheel hop"))
+        .map(|x| x.frequency_hz)
+        .collect();
+    assert_eq!(hops.len(), 4, "{}", show(&m));
+    for f in hops {
+        assert!(
+            (13.8 * 0.9..=14.2 * 1.1).contains(&f),
+            "wheel hop {f}\n{}",
+            show(&m)
+        );
+    }
+    let engine: Vec<f64> = m
+        .iter()
+        .filter(|x| x.participation[0].0.starts_with("engine"))
+        .map(|x| x.frequency_hz)
+        .collect();
+    assert_eq!(engine.len(), 6, "{}", show(&m));
+    assert!(within(engine[0], 7.6, 0.10), "{}", show(&m));
+    assert!(within(engine[5], 21.5, 0.10), "{}", show(&m));
+}
+
+#[test]
+fn locked_fluid_stiffens_the_engine_modes() {
+    let cfg = VehicleConfig::default();
+    let rubber = modes(
+        ModelKind::Powertrain,
+        &cfg,
+        &hem(),
+        FluidTreatment::RubberOnly,
+    )
+    .unwrap();
+    let locked = modes(
+        ModelKind::Powertrain,
+        &cfg,
+        &hem(),
+        FluidTreatment::LockedStatic,
+    )
+    .unwrap();
+    println!("{}\n{}", show(&rubber), show(&locked));
+    for (a, b) in rubber.iter().zip(&locked) {
+        assert!(b.frequency_hz >= a.frequency_hz * (1.0 - 1e-9));
+    }
+    assert!(locked[5].frequency_hz > rubber[5].frequency_hz * 1.05);
+}
+
+#[test]
+fn static_mount_loads_match_the_baseline() {
+    let s = static_deflection(&VehicleConfig::default(), 9.81).unwrap();
+    println!("{s:?}");
+    let reference = [657.0, 237.0, 474.0];
+    for (l, r) in s.mount_loads_n.iter().zip(reference) {
+        assert!(within(*l, r, 0.02), "{l} vs {r}");
+    }
+    let total: f64 = s.mount_loads_n.iter().sum();
+    assert!((total - 139.5 * 9.81).abs() < 1e-6 * total);
+    assert!(within(-s.engine[0], 2.0e-3, 0.05), "sag {}", s.engine[0]);
+}
+
+#[test]
+fn modes_serialize_to_the_json_contract() {
+    let m = modes(
+        ModelKind::Powertrain,
+        &VehicleConfig::default(),
+        &hem(),
+        FluidTreatment::RubberOnly,
+    )
+    .unwrap();
+    let doc = serde_json::to_value(hemopt::modes::ModesReport { modes: m }).unwrap();
+    let first = &doc["modes"][0];
+    assert!(first["frequency_hz"].is_f64());
+    assert!(first["description"].is_string());
+    assert_eq!(first.as_object().unwrap().len(), 2);
+}
