@@ -27,6 +27,7 @@
 #![warn(missing_docs)]
 
 pub mod dts;
+pub mod ecu;
 pub mod error;
 pub mod excitation;
 pub mod hem;

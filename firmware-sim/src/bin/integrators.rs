@@ -1,0 +1,157 @@
+//! The integrators compared at the stiff end of the run-up (5000 rpm, the
+//! decoupler against its end stop), in `f32` on the Cortex-M4F: instructions per
+//! step of each, from the same state. Accuracy against the host reference is the
+//! cross-check test's part (`docs/embedded.md` has both).
+//!
+//! - `ecu`: `hemopt_core::ecu::EcuStepper` on `EcuModel` (the mount loop's);
+//! - `ros23_analytic`: `Rosenbrock23::fixed` on `EcuModel` (analytic Jacobian,
+//!   dense 9×9 LU every step);
+//! - `ros23_fd`: `Rosenbrock23::fixed` on the core's `SingleMount` (Jacobian by
+//!   differences, `libm` sine and cosine);
+//! - `rk4`: `Rk4` on `EcuModel` at 0.5 µs, the largest step that is stable and
+//!   accurate over the design box; `rk4_core`: the same on `SingleMount`.
+
+#![cfg_attr(target_os = "none", no_std, no_main)]
+
+#[cfg(not(target_os = "none"))]
+fn main() {}
+
+#[cfg(target_os = "none")]
+mod fw {
+    use cortex_m_rt::entry;
+    use hemopt_core::ecu::{self, EcuStepper};
+    use hemopt_core::ode::{Integrator, Rk4, Rosenbrock23, System};
+    use hemopt_core::single::SINGLE_STATES;
+    use hemopt_core::OdeError;
+    use hemopt_firmware_sim::clock::Clock;
+    use hemopt_firmware_sim::report::{self, status, Calibration};
+    use hemopt_firmware_sim::setup::{self, CaseError};
+    use hemopt_firmware_sim::stack;
+
+    hemopt_firmware_sim::handlers!();
+
+    type State = [f32; SINGLE_STATES];
+
+    #[entry]
+    fn main() -> ! {
+        report::text("program", "integrators");
+        let Some(p) = cortex_m::Peripherals::take() else {
+            report::fail_text("peripherals", "taken twice")
+        };
+        let clock = Clock::start(p.SYST);
+        let cal = report::calibration(&clock);
+        if let Err(e) = benches(&clock, &cal) {
+            report::fail("bench", e);
+        }
+        report::int("stack.size", u64::from(stack::size()));
+        report::int("stack.high_water", u64::from(stack::high_water()));
+        report::text("status", "ok");
+        semihosting::process::exit(status::OK)
+    }
+
+    fn benches(clock: &Clock, cal: &Calibration) -> Result<(), CaseError> {
+        let ratios = [1.0f32; 5];
+        let case = setup::run_up_case::<f32>(setup::RUN_UP)?;
+        let ecu_model = setup::model(&ratios, &case)?;
+        let core_model = *ecu_model.single();
+        // The stiff state: the end of the run-up on the ECU path.
+        let mut stepper = EcuStepper::new(setup::STEPS_PER_SAMPLE)?;
+        let y0 = ecu::simulate_sampled(&ecu_model, &mut stepper, &case.window, |_, _| {})?;
+        let t0 = case.window.t_end;
+        let h = setup::step_s() as f32;
+        let dt = 1.0 / case.window.sample_rate_hz;
+        {
+            let mut st = EcuStepper::new(setup::STEPS_PER_SAMPLE)?;
+            let (mut t, mut y) = (t0, y0);
+            let c0 = clock.now();
+            let mut r = Ok(());
+            for k in 1..=20u16 {
+                let t_next = t0 + f32::from(k) * dt;
+                r = r.and_then(|()| st.advance(&ecu_model, &mut t, &mut y, t_next));
+            }
+            line(cal, "ecu", h, st.stats().steps, clock.now() - c0, &r);
+        }
+        let fixed = Rosenbrock23::<f32, SINGLE_STATES>::fixed(h);
+        run(
+            clock,
+            cal,
+            "ros23_analytic",
+            &ecu_model,
+            fixed,
+            (t0, 10.0 * dt),
+            y0,
+            h,
+        );
+        run(
+            clock,
+            cal,
+            "ros23_fd",
+            &core_model,
+            fixed,
+            (t0, 2.0 * dt),
+            y0,
+            h,
+        );
+        run(
+            clock,
+            cal,
+            "rk4",
+            &ecu_model,
+            Rk4::new(5e-7),
+            (t0, 2.0 * dt),
+            y0,
+            5e-7,
+        );
+        run(
+            clock,
+            cal,
+            "rk4_core",
+            &core_model,
+            Rk4::new(5e-7),
+            (t0, 0.2 * dt),
+            y0,
+            5e-7,
+        );
+        Ok(())
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn run<S: System<f32, SINGLE_STATES>, I: Integrator<f32, SINGLE_STATES>>(
+        clock: &Clock,
+        cal: &Calibration,
+        name: &str,
+        sys: &S,
+        mut integ: I,
+        (t0, span): (f32, f32),
+        y0: State,
+        h: f32,
+    ) {
+        let (mut t, mut y) = (t0, y0);
+        let c0 = clock.now();
+        let r = integ.advance(sys, &mut t, &mut y, t0 + span);
+        let ticks = clock.now() - c0;
+        line(cal, name, h, integ.stats().steps, ticks, &r);
+    }
+
+    fn line(
+        cal: &Calibration,
+        name: &str,
+        h: f32,
+        steps: u64,
+        ticks: u64,
+        r: &Result<(), OdeError>,
+    ) {
+        report::real(&bench_key(name, "step_s"), h);
+        report::int(&bench_key(name, "steps"), steps);
+        report::int(
+            &bench_key(name, "insns_per_step"),
+            cal.insns(ticks) / steps.max(1),
+        );
+        report::int(&bench_key(name, "finite"), u64::from(r.is_ok()));
+    }
+
+    /// `bench.<name>.<what>` in a fixed buffer.
+    fn bench_key(name: &str, what: &str) -> report::Key {
+        report::Key::new(&["bench.", name, ".", what])
+    }
+}
