@@ -49,6 +49,22 @@ pub enum Command {
     Study(StudyArgs),
     /// DTS on a classical test function.
     DtsBench(DtsBenchArgs),
+    /// Natural frequencies of the linearized model No. 1 or 2 (decoupler locked).
+    Modes(ModesArgs),
+}
+
+/// `hemopt modes`.
+#[derive(Debug, Args)]
+pub struct ModesArgs {
+    /// Model number: 1 or 2.
+    #[arg(long)]
+    pub model: u8,
+    /// Leave the fluid out (rubber only, as the baseline reference figures).
+    #[arg(long)]
+    pub rubber_only: bool,
+    /// Design ratios K_r,C_1,I_i,R_i,C_b, each in [0.5, 2].
+    #[arg(long, default_value = "1,1,1,1,1")]
+    pub ratios: String,
 }
 
 /// `hemopt optimize`.
@@ -215,6 +231,7 @@ pub fn run(cli: Cli) -> Result<(), HemoptError> {
             StudyKind::Params { out, quick } => study_params(&cfg, &out, quick, cli.json),
         },
         Command::DtsBench(a) => dts_bench(&a, cli.json),
+        Command::Modes(a) => modes(&cfg, &a, cli.json),
         Command::Config(a) => {
             if !a.print_default {
                 return Err(input("config", "nothing to do: use --print-default"));
@@ -568,6 +585,54 @@ fn dts_bench(a: &DtsBenchArgs, json_out: bool) -> Result<(), HemoptError> {
         print_json(&serde_json::to_value(&r).unwrap_or_default());
     } else {
         println!("{}", serde_json::to_string_pretty(&r).unwrap_or_default());
+    }
+    Ok(())
+}
+
+fn modes(cfg: &Config, a: &ModesArgs, json_out: bool) -> Result<(), HemoptError> {
+    use crate::modes::FluidTreatment;
+    let kind = match a.model {
+        1 => crate::vehicle::ModelKind::FullVehicle,
+        2 => crate::vehicle::ModelKind::Powertrain,
+        n => {
+            return Err(input(
+                "--model",
+                format!("{n} has no modal analysis: allowed 1 or 2"),
+            ))
+        }
+    };
+    let design = models::parse_ratios(&a.ratios)?;
+    let fluid = if a.rubber_only {
+        FluidTreatment::RubberOnly
+    } else {
+        FluidTreatment::LockedStatic
+    };
+    let hem = cfg.hem.params()?;
+    let modes = crate::modes::modes_with_design(kind, &cfg.vehicle, &hem, &design, fluid)
+        .map_err(HemoptError::Vehicle)?;
+    if json_out {
+        let list: Vec<serde_json::Value> = modes
+            .iter()
+            .map(|m| json!({"frequency_hz": m.frequency_hz, "description": m.description}))
+            .collect();
+        print_json(&json!({
+            "model": a.model,
+            "fluid": if a.rubber_only { "rubber only" } else { "decoupler locked" },
+            "modes": list,
+        }));
+    } else {
+        println!(
+            "model No. {} natural frequencies ({}):",
+            a.model,
+            if a.rubber_only {
+                "rubber only"
+            } else {
+                "decoupler locked"
+            }
+        );
+        for m in &modes {
+            println!("  {:>8.2} Hz  {}", m.frequency_hz, m.description);
+        }
     }
     Ok(())
 }

@@ -234,10 +234,10 @@ impl Default for ObjectiveConfig {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Method {
-    /// L-stable Rosenbrock 2(3): the cheaper method once the decoupler end stop
-    /// makes the equations stiff (see docs/performance.md).
+    /// L-stable Rosenbrock 2(3): the default, chosen from the work-precision table
+    /// (the decoupler end stop makes the equations stiff; docs/performance.md).
     Rosenbrock23,
-    /// Dormand–Prince 5(4): the default, chosen from the work-precision table.
+    /// Dormand–Prince 5(4).
     Dopri5,
     /// Fixed-step RK4.
     Rk4,
@@ -262,8 +262,8 @@ pub struct IntegratorConfig {
 impl Default for IntegratorConfig {
     fn default() -> Self {
         IntegratorConfig {
-            method: Method::Dopri5,
-            rtol: 1e-5,
+            method: Method::Rosenbrock23,
+            rtol: 1e-4,
             atol_frac: 1e-4,
             h_max_s: 5e-4,
             rk4_step_s: 2e-7,
@@ -343,6 +343,10 @@ pub struct Config {
     pub integrator: IntegratorConfig,
     /// The studies.
     pub reproduce: ReproduceConfig,
+    /// The V-4 engine's moving parts (eq. (11) coefficients; `vehicle.md`).
+    pub engine: crate::engine::EngineConfig,
+    /// Engine, mounts, body, suspension of models No. 1 and 2 (`vehicle.md`).
+    pub vehicle: crate::vehicle::config::VehicleConfig,
 }
 
 impl Config {
@@ -415,6 +419,10 @@ impl Config {
             1e-2,
             false,
         )?;
+        self.engine
+            .validate()
+            .map_err(|e| HemoptError::Vehicle(e.into()))?;
+        self.vehicle.validate().map_err(HemoptError::Vehicle)?;
         let r = &self.reproduce;
         let count = |name: &'static str, v: u64, lo: f64, hi: f64| {
             ParamError::check(name, v as f64, lo, hi, false)

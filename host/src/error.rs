@@ -35,6 +35,9 @@ pub enum HemoptError {
         /// Names of the model's states.
         names: &'static [&'static str],
     },
+    /// A vehicle or engine configuration value, or a vehicle simulation.
+    #[error("{0}")]
+    Vehicle(crate::vehicle::VehicleError),
     /// An output that could not be written.
     #[error("cannot write {path}: {message}")]
     Output {
@@ -72,6 +75,8 @@ impl HemoptError {
             HemoptError::Param(_) | HemoptError::Config { .. } | HemoptError::Input { .. } => 2,
             HemoptError::Output { .. } => 2,
             HemoptError::Simulation { .. } => 1,
+            HemoptError::Vehicle(crate::vehicle::VehicleError::Ode(_)) => 1,
+            HemoptError::Vehicle(_) => 2,
         }
     }
     /// A simulation error with the names of the states.

@@ -6,44 +6,143 @@ use hemopt_core::objective::Window;
 
 use crate::config::Config;
 use crate::error::HemoptError;
-use crate::models::ModelKind;
+use crate::models::{self, ModelKind, ModelVisitor};
+use crate::vehicle::full::{FullVehicleModel, FULL_STATES, FULL_STATE_NAMES};
+use crate::vehicle::powertrain::{PowertrainModel, POWERTRAIN_STATES, POWERTRAIN_STATE_NAMES};
 
 /// The vertical engine force of eq. (11) (paper x axis, upward).
-pub fn vertical_engine_force(_cfg: &Config) -> OrderCoeffs<f64> {
-    // Interim: inline-4 secondary force 4·m·r·λ·ω²·cos 2θ (baseline §4).
-    let (m, r, l) = (0.55, 0.043, 0.139);
-    OrderCoeffs {
-        a1: 0.0,
-        a2: 0.0,
-        a3: 4.0 * m * r * (r / l),
-        a4: 0.0,
-    }
+pub fn vertical_engine_force(cfg: &Config) -> OrderCoeffs<f64> {
+    cfg.engine.coefficients().vertical_force()
+}
+
+/// Model No. 2 for `design` over `profile`.
+pub fn powertrain_model(
+    cfg: &Config,
+    design: &DesignRatios<f64>,
+    profile: SpeedProfile<f64>,
+) -> Result<PowertrainModel, HemoptError> {
+    PowertrainModel::new(
+        &cfg.vehicle.powertrain,
+        &cfg.hem.params()?,
+        design,
+        cfg.engine.coefficients(),
+        profile,
+    )
+    .map_err(HemoptError::Vehicle)
+}
+
+/// Model No. 1 for `design` over `profile`.
+pub fn full_model(
+    cfg: &Config,
+    design: &DesignRatios<f64>,
+    profile: SpeedProfile<f64>,
+) -> Result<FullVehicleModel, HemoptError> {
+    FullVehicleModel::new(
+        &cfg.vehicle,
+        &cfg.hem.params()?,
+        design,
+        cfg.engine.coefficients(),
+        profile,
+    )
+    .map_err(HemoptError::Vehicle)
 }
 
 /// Build vehicle model `kind` (No. 1 or No. 2) and hand it to `v`.
-pub fn visit_vehicle<V: crate::models::ModelVisitor>(
-    _cfg: &Config,
+pub fn visit_vehicle<V: ModelVisitor>(
+    cfg: &Config,
     kind: ModelKind,
-    _design: &DesignRatios<f64>,
-    _profile: SpeedProfile<f64>,
-    _v: V,
+    design: &DesignRatios<f64>,
+    profile: SpeedProfile<f64>,
+    v: V,
 ) -> Result<V::Out, HemoptError> {
-    Err(HemoptError::Input {
-        field: "--model".into(),
-        message: format!("model {} is not available in this build", kind.number()),
-    })
+    let frac = cfg.integrator.atol_frac;
+    match kind {
+        ModelKind::Powertrain => {
+            let m = powertrain_model(cfg, design, profile)?;
+            let atol = m.atol(models::X_REF, frac);
+            v.visit::<_, POWERTRAIN_STATES>(&m, atol, &POWERTRAIN_STATE_NAMES)
+        }
+        _ => {
+            let m = full_model(cfg, design, profile)?;
+            let atol = m.atol(models::X_REF, frac);
+            v.visit::<_, FULL_STATES>(&m, atol, &FULL_STATE_NAMES)
+        }
+    }
 }
+
+/// Columns of a model No. 2 time series.
+pub const POWERTRAIN_COLUMNS: [&str; 7] = [
+    "t_s",
+    "rpm",
+    "ground_vertical_force_n",
+    "mount1_vertical_force_n",
+    "mount2_vertical_force_n",
+    "mount3_vertical_force_n",
+    "engine_vertical_m",
+];
+
+/// Columns of a model No. 1 time series.
+pub const FULL_COLUMNS: [&str; 10] = [
+    "t_s",
+    "rpm",
+    "seat_acceleration_m_s2",
+    "mount1_vertical_force_n",
+    "mount2_vertical_force_n",
+    "mount3_vertical_force_n",
+    "engine_vertical_m",
+    "body_heave_m",
+    "body_roll_rad",
+    "body_pitch_rad",
+];
 
 /// Time series of models No. 1 and No. 2: header and rows.
 pub fn simulate_vehicle(
-    _cfg: &Config,
+    cfg: &Config,
     kind: ModelKind,
-    _design: &DesignRatios<f64>,
-    _profile: SpeedProfile<f64>,
-    _window: &Window<f64>,
+    design: &DesignRatios<f64>,
+    profile: SpeedProfile<f64>,
+    window: &Window<f64>,
 ) -> Result<(Vec<&'static str>, Vec<Vec<f64>>), HemoptError> {
-    Err(HemoptError::Input {
-        field: "--model".into(),
-        message: format!("model {} is not available in this build", kind.number()),
-    })
+    let frac = cfg.integrator.atol_frac;
+    let mut rows = Vec::new();
+    let header = match kind {
+        ModelKind::Powertrain => {
+            let m = powertrain_model(cfg, design, profile)?;
+            let atol = m.atol(models::X_REF, frac);
+            models::run_samples(cfg, &m, atol, window, &POWERTRAIN_STATE_NAMES, |t, y| {
+                let s = m.sample(t, y);
+                rows.push(vec![
+                    s.t_s,
+                    s.rpm,
+                    s.ground_vertical_force_n,
+                    s.mount1_vertical_force_n,
+                    s.mount2_vertical_force_n,
+                    s.mount3_vertical_force_n,
+                    s.engine_vertical_m,
+                ]);
+            })?;
+            POWERTRAIN_COLUMNS.to_vec()
+        }
+        _ => {
+            let m = full_model(cfg, design, profile)?;
+            let atol = m.atol(models::X_REF, frac);
+            models::run_samples(cfg, &m, atol, window, &FULL_STATE_NAMES, |t, y| {
+                let s = m.sample(t, y);
+                rows.push(vec![
+                    s.t_s,
+                    s.rpm,
+                    s.seat_acceleration_m_s2,
+                    s.mount1_vertical_force_n,
+                    s.mount2_vertical_force_n,
+                    s.mount3_vertical_force_n,
+                    s.engine_vertical_m,
+                    s.body_heave_m,
+                    s.body_roll_rad,
+                    s.body_pitch_rad,
+                ]);
+            })?;
+            FULL_COLUMNS.to_vec()
+        }
+    };
+    Ok((header, rows))
 }
