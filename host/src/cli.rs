@@ -432,19 +432,13 @@ fn simulate(cfg: &Config, a: &SimulateArgs, json_out: bool) -> Result<(), Hemopt
         ModelKind::Single => {
             let m = models::single_model(cfg, &design, profile)?;
             let atol = m.atol(models::X_REF, cfg.integrator.atol_frac);
+            let integ = models::AnyIntegrator::<SINGLE_STATES>::from_config(cfg, atol);
             let mut rows = Vec::new();
-            models::run_samples::<_, _, SINGLE_STATES>(
-                cfg,
-                &m,
-                atol,
-                &window,
-                &SINGLE_STATE_NAMES,
-                |t, y| {
-                    let mut r = vec![t, profile.rpm(t), m.force(t), m.transmitted_force(y)];
-                    r.extend_from_slice(y);
-                    rows.push(r);
-                },
-            )?;
+            models::run_samples(&m, integ, &window, &SINGLE_STATE_NAMES, |t, y| {
+                let mut r = vec![t, profile.rpm(t), m.force(t), m.transmitted_force(y)];
+                r.extend_from_slice(y);
+                rows.push(r);
+            })?;
             let mut h = vec!["t_s", "rpm", "excitation_n", "transmitted_force_n"];
             h.extend(SINGLE_STATE_NAMES);
             (h, rows)
@@ -545,13 +539,20 @@ fn study_params(cfg: &Config, out: &Path, quick: bool, json_out: bool) -> Result
     let cfg = if quick { cfg.quick() } else { cfg.clone() };
     crate::output::ensure_dir(out)?;
     let settings = crate::reproduce::study_settings(&cfg);
-    let (curves, ranking) = crate::study::parameter_study(&cfg, &settings)?;
-    crate::reproduce::write_fig3(out, &curves, &ranking)?;
+    let outcome = crate::study::parameter_study(&cfg, &settings)?;
+    let ranking = &outcome.ranking;
+    crate::reproduce::write_fig3(out, &outcome.curves, ranking)?;
     if json_out {
-        print_json(
-            &json!({ "out": out.display().to_string(), "ranking": ranking, "curves": curves }),
-        );
+        print_json(&json!({
+            "out": out.display().to_string(),
+            "ranking": ranking,
+            "curves": outcome.curves,
+            "infeasible": outcome.infeasible,
+        }));
     } else {
+        for i in &outcome.infeasible {
+            println!("left out: {} x{}: {}", i.parameter, i.factor, i.reason);
+        }
         println!("parameter ranking (influence on the steady-state peak seat acceleration):");
         for (k, r) in ranking.iter().enumerate() {
             println!("  {:>2}. {:<4} {:.3}", k + 1, r.parameter, r.influence);

@@ -296,6 +296,8 @@ pub struct ReproduceConfig {
     pub steady_revolutions: usize,
     /// Steady state: longest simulated time (s).
     pub steady_t_max_s: f64,
+    /// Steady state under `--quick`: longest simulated time (s).
+    pub quick_steady_t_max_s: f64,
     /// Run-up ramp under `--quick` (s).
     pub quick_t_ramp_s: f64,
     /// Settle time under `--quick` (s).
@@ -319,6 +321,7 @@ impl Default for ReproduceConfig {
             steady_tol: 2e-3,
             steady_revolutions: 3,
             steady_t_max_s: 3.0,
+            quick_steady_t_max_s: 1.0,
             quick_t_ramp_s: 1.0,
             quick_t_settle_s: 0.2,
             fig4_bin_rpm: 50.0,
@@ -490,6 +493,7 @@ impl Config {
         c.run_up.t_settle_s = self.reproduce.quick_t_settle_s;
         c.reproduce.budget = self.reproduce.quick_budget;
         c.reproduce.study_points = self.reproduce.quick_study_points;
+        c.reproduce.steady_t_max_s = self.reproduce.quick_steady_t_max_s;
         c
     }
 

@@ -140,15 +140,13 @@ impl<const N: usize> Integrator<f64, N> for AnyIntegrator<N> {
     }
 }
 
-/// Run `model` with the configured integrator, sampling `window`.
-pub fn run_objective<M: Model<f64, N>, const N: usize>(
-    cfg: &Config,
+/// Run `model` with `integ`, sampling `window`.
+pub fn run_objective<M: Model<f64, N>, I: Integrator<f64, N>, const N: usize>(
     model: &M,
-    atol: [f64; N],
+    mut integ: I,
     window: &Window<f64>,
     names: &'static [&'static str],
 ) -> Result<Evaluation, HemoptError> {
-    let mut integ = AnyIntegrator::from_config(cfg, atol);
     let acc = band_limited_mean_square(model, &mut integ, window)
         .map_err(|e| HemoptError::sim(e, names))?;
     let objective = acc.mean_square();
@@ -168,16 +166,19 @@ pub fn run_objective<M: Model<f64, N>, const N: usize>(
     })
 }
 
-/// Integrate `model` with the configured integrator and hand every sample to `f`.
-pub fn run_samples<M: Model<f64, N>, F: FnMut(f64, &[f64; N]), const N: usize>(
-    cfg: &Config,
+/// Integrate `model` with `integ` and hand every sample to `f`.
+pub fn run_samples<
+    M: Model<f64, N>,
+    I: Integrator<f64, N>,
+    F: FnMut(f64, &[f64; N]),
+    const N: usize,
+>(
     model: &M,
-    atol: [f64; N],
+    mut integ: I,
     window: &Window<f64>,
     names: &'static [&'static str],
     f: F,
 ) -> Result<Stats, HemoptError> {
-    let mut integ = AnyIntegrator::from_config(cfg, atol);
     simulate_sampled(model, &mut integ, window, f).map_err(|e| HemoptError::sim(e, names))?;
     Ok(integ.stats())
 }
@@ -205,11 +206,11 @@ pub fn single_model(
 pub trait ModelVisitor {
     /// The result.
     type Out;
-    /// Work on `model`, with its absolute tolerances and state names.
-    fn visit<M: Model<f64, N> + Sync, const N: usize>(
+    /// Work on `model` with the integrator the configuration asks for, fresh.
+    fn visit<M: Model<f64, N> + Sync, I: Integrator<f64, N>, const N: usize>(
         self,
         model: &M,
-        atol: [f64; N],
+        integ: I,
         names: &'static [&'static str],
     ) -> Result<Self::Out, HemoptError>;
 }
@@ -226,7 +227,8 @@ pub fn visit_model<V: ModelVisitor>(
         ModelKind::Single => {
             let m = single_model(cfg, design, profile)?;
             let atol = m.atol(X_REF, cfg.integrator.atol_frac);
-            v.visit::<_, SINGLE_STATES>(&m, atol, &SINGLE_STATE_NAMES)
+            let integ = AnyIntegrator::<SINGLE_STATES>::from_config(cfg, atol);
+            v.visit(&m, integ, &SINGLE_STATE_NAMES)
         }
         ModelKind::Powertrain | ModelKind::Full => {
             crate::wiring::visit_vehicle(cfg, kind, design, profile, v)
@@ -234,20 +236,19 @@ pub fn visit_model<V: ModelVisitor>(
     }
 }
 
-struct ObjectiveVisitor<'a> {
-    cfg: &'a Config,
+struct ObjectiveVisitor {
     window: Window<f64>,
 }
 
-impl ModelVisitor for ObjectiveVisitor<'_> {
+impl ModelVisitor for ObjectiveVisitor {
     type Out = Evaluation;
-    fn visit<M: Model<f64, N> + Sync, const N: usize>(
+    fn visit<M: Model<f64, N> + Sync, I: Integrator<f64, N>, const N: usize>(
         self,
         model: &M,
-        atol: [f64; N],
+        integ: I,
         names: &'static [&'static str],
     ) -> Result<Evaluation, HemoptError> {
-        run_objective(self.cfg, model, atol, &self.window, names)
+        run_objective(model, integ, &self.window, names)
     }
 }
 
@@ -259,5 +260,5 @@ pub fn evaluate(
 ) -> Result<Evaluation, HemoptError> {
     let window = cfg.window()?;
     let profile = cfg.run_up.profile()?;
-    visit_model(cfg, kind, design, profile, ObjectiveVisitor { cfg, window })
+    visit_model(cfg, kind, design, profile, ObjectiveVisitor { window })
 }

@@ -73,6 +73,8 @@ pub struct Reproduction {
     pub table1: Table1,
     /// Fig. 3 ranking of the parameters by influence.
     pub ranking: Vec<Influence>,
+    /// Parameter variations the mount cannot take, left out of Fig. 3.
+    pub infeasible: Vec<study::Infeasible>,
     /// Seed.
     pub seed: u64,
     /// Whether `--quick` settings were used.
@@ -526,6 +528,13 @@ fn report_markdown(cfg: &Config, r: &Reproduction) -> String {
     for (k, i) in r.ranking.iter().enumerate() {
         let _ = writeln!(s, "| {} | {} | {:.3} |", k + 1, i.parameter, i.influence);
     }
+    for i in &r.infeasible {
+        let _ = writeln!(
+            s,
+            "\n{} × {} is left out: {}.",
+            i.parameter, i.factor, i.reason
+        );
+    }
     let design_set: Vec<&str> = DESIGN_NAMES.to_vec();
     let top5: Vec<&str> = r
         .ranking
@@ -567,9 +576,9 @@ pub fn reproduce(
     let mut times = [0.0; 4];
     stage(opts.progress, "parameter study (Fig. 3)");
     let settings = study_settings(&cfg);
-    let (curves, ranking) = study::parameter_study(&cfg, &settings)?;
+    let outcome = study::parameter_study(&cfg, &settings)?;
     times[0] = start.elapsed().as_secs_f64();
-    write_fig3(dir, &curves, &ranking)?;
+    write_fig3(dir, &outcome.curves, &outcome.ranking)?;
     let table = table1(&cfg, opts, &mut times)?;
     write_table1(dir, &table)?;
     stage(opts.progress, "Fig. 4");
@@ -578,7 +587,8 @@ pub fn reproduce(
     times[3] = t3.elapsed().as_secs_f64();
     let rep = Reproduction {
         table1: table,
-        ranking,
+        ranking: outcome.ranking,
+        infeasible: outcome.infeasible,
         seed: opts.seed,
         quick: opts.quick,
         seconds: start.elapsed().as_secs_f64(),

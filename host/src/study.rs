@@ -11,7 +11,7 @@ use serde::Serialize;
 use crate::config::Config;
 use crate::dts_driver::{minimize_fallible, DriverOptions};
 use crate::error::HemoptError;
-use crate::models::{self, AnyIntegrator, ModelKind, ModelVisitor};
+use crate::models::{self, ModelKind, ModelVisitor};
 
 /// A design with its objective and improvement over the baseline.
 #[derive(Debug, Clone, Copy, Serialize, PartialEq)]
@@ -120,15 +120,14 @@ struct SteadyVisitor<'a> {
 
 impl ModelVisitor for SteadyVisitor<'_> {
     type Out = SteadyPeak;
-    fn visit<M: Model<f64, N> + Sync, const N: usize>(
+    fn visit<M: Model<f64, N> + Sync, I: Integrator<f64, N>, const N: usize>(
         self,
         model: &M,
-        atol: [f64; N],
+        mut integ: I,
         names: &'static [&'static str],
     ) -> Result<SteadyPeak, HemoptError> {
         let fs = self.cfg.objective.sample_rate_hz;
         let mut filter = Biquad::butterworth_lowpass(self.cfg.objective.cutoff_hz, fs);
-        let mut integ = AnyIntegrator::from_config(self.cfg, atol);
         let mut y = model.initial_state();
         let mut t = 0.0;
         let rev = 60.0 / self.rpm;
@@ -261,62 +260,100 @@ pub struct StudySettings {
     pub parameters: Vec<String>,
 }
 
+/// A parameter variation the mount cannot take (e.g. a bell plate larger than the
+/// mount area), left out of the study.
+#[derive(Debug, Clone, Serialize)]
+pub struct Infeasible {
+    /// Parameter name.
+    pub parameter: String,
+    /// Factor on the baseline value.
+    pub factor: f64,
+    /// The validation message.
+    pub reason: String,
+}
+
+/// The outcome of the parameter study.
+#[derive(Debug, Clone, Serialize)]
+pub struct StudyOutcome {
+    /// One curve per feasible (parameter, factor).
+    pub curves: Vec<StudyCurve>,
+    /// Parameters by influence, largest first.
+    pub ranking: Vec<Influence>,
+    /// Variations left out.
+    pub infeasible: Vec<Infeasible>,
+}
+
 /// The parameter study of Fig. 3 on model No. 1: curves and a ranking.
-pub fn parameter_study(
-    cfg: &Config,
-    s: &StudySettings,
-) -> Result<(Vec<StudyCurve>, Vec<Influence>), HemoptError> {
+pub fn parameter_study(cfg: &Config, s: &StudySettings) -> Result<StudyOutcome, HemoptError> {
     // Every (parameter, factor, rpm) is independent: one flat parallel map, with
     // the baseline computed once.
-    let base_cfg = cfg.clone();
-    let mut jobs: Vec<(String, f64, f64)> = Vec::new();
+    let mut variants: Vec<(String, f64, Config)> = Vec::new();
+    let mut infeasible = Vec::new();
     for p in &s.parameters {
         for &f in &s.factors {
-            if f != 1.0 {
-                for &r in &s.rpms {
-                    jobs.push((p.clone(), f, r));
+            if f == 1.0 {
+                continue;
+            }
+            match scaled_parameter(cfg, p, f) {
+                Ok(c) => variants.push((p.clone(), f, c)),
+                Err(HemoptError::Input { field, message }) if field == "parameter" => {
+                    return Err(HemoptError::Input { field, message })
                 }
+                Err(e) => infeasible.push(Infeasible {
+                    parameter: p.clone(),
+                    factor: f,
+                    reason: e.to_string(),
+                }),
             }
         }
     }
+    let jobs: Vec<(usize, f64)> = (0..variants.len())
+        .flat_map(|v| s.rpms.iter().map(move |&r| (v, r)))
+        .collect();
     let design = DesignRatios::baseline();
     let base: Vec<SteadyPeak> = s
         .rpms
         .par_iter()
-        .map(|&r| steady_peak(&base_cfg, ModelKind::Full, &design, r, s.steady))
+        .map(|&r| steady_peak(cfg, ModelKind::Full, &design, r, s.steady))
         .collect::<Result<_, _>>()?;
     let results: Vec<SteadyPeak> = jobs
         .par_iter()
-        .map(|(p, f, r)| {
-            let c = scaled_parameter(cfg, p, *f)?;
-            steady_peak(&c, ModelKind::Full, &design, *r, s.steady)
-        })
+        .map(|&(v, r)| steady_peak(&variants[v].2, ModelKind::Full, &design, r, s.steady))
         .collect::<Result<_, _>>()?;
     let mut curves = Vec::new();
     let mut ranking = Vec::new();
-    let mut it = results.into_iter();
+    let n = s.rpms.len();
     for p in &s.parameters {
         let mut by_factor: Vec<(f64, Vec<SteadyPeak>)> = Vec::new();
         for &f in &s.factors {
-            let pts = if f == 1.0 {
-                base.clone()
-            } else {
-                it.by_ref().take(s.rpms.len()).collect()
-            };
-            by_factor.push((f, pts));
-        }
-        let lo = by_factor.iter().find(|(f, _)| *f < 1.0);
-        let hi = by_factor.iter().find(|(f, _)| *f > 1.0);
-        let influence = match (lo, hi) {
-            (Some((_, a)), Some((_, b))) => {
-                let n = base.len().max(1) as f64;
-                a.iter()
-                    .zip(b)
-                    .zip(&base)
-                    .map(|((x, y), z)| (y.peak - x.peak).abs() / z.peak.max(f64::MIN_POSITIVE))
-                    .sum::<f64>()
-                    / n
+            if f == 1.0 {
+                by_factor.push((f, base.clone()));
+            } else if let Some(v) = variants.iter().position(|(q, g, _)| q == p && *g == f) {
+                by_factor.push((f, results[v * n..(v + 1) * n].to_vec()));
             }
+        }
+        // Influence: the spread of the curves that exist, relative to the baseline.
+        let lo = by_factor
+            .iter()
+            .filter(|(f, _)| *f != 1.0)
+            .min_by(|a, b| a.0.total_cmp(&b.0));
+        let hi = by_factor
+            .iter()
+            .filter(|(f, _)| *f != 1.0)
+            .max_by(|a, b| a.0.total_cmp(&b.0));
+        let spread = |a: &[SteadyPeak], b: &[SteadyPeak]| {
+            a.iter()
+                .zip(b)
+                .zip(&base)
+                .map(|((x, y), z)| (y.peak - x.peak).abs() / z.peak.max(f64::MIN_POSITIVE))
+                .sum::<f64>()
+                / n.max(1) as f64
+        };
+        let influence = match (lo, hi) {
+            (Some((fa, a)), Some((fb, b))) if fa != fb => spread(a, b),
+            // One variation only: its distance from the baseline, doubled to
+            // compare with a two-sided spread.
+            (Some((_, a)), _) => 2.0 * spread(a, &base),
             _ => 0.0,
         };
         ranking.push(Influence {
@@ -332,7 +369,11 @@ pub fn parameter_study(
         }
     }
     ranking.sort_by(|a, b| b.influence.total_cmp(&a.influence));
-    Ok((curves, ranking))
+    Ok(StudyOutcome {
+        curves,
+        ranking,
+        infeasible,
+    })
 }
 
 // ---------------------------------------------------------------------------------
@@ -361,10 +402,10 @@ struct RunUpVisitor<'a> {
 
 impl ModelVisitor for RunUpVisitor<'_> {
     type Out = RunUpCurve;
-    fn visit<M: Model<f64, N> + Sync, const N: usize>(
+    fn visit<M: Model<f64, N> + Sync, I: Integrator<f64, N>, const N: usize>(
         self,
         model: &M,
-        atol: [f64; N],
+        integ: I,
         names: &'static [&'static str],
     ) -> Result<RunUpCurve, HemoptError> {
         let rc = &self.cfg.run_up;
@@ -375,7 +416,7 @@ impl ModelVisitor for RunUpVisitor<'_> {
         let mut acc = BandLimitedMeanSquare::new(&self.window);
         let profile = self.profile;
         let t_settle = rc.t_settle_s;
-        models::run_samples(self.cfg, model, atol, &self.window, names, |t, y| {
+        models::run_samples(model, integ, &self.window, names, |t, y| {
             let v = acc.push(t, model.output(t, y));
             if t >= t_settle {
                 let b = ((profile.rpm(t) - rc.rpm_start) / self.bin_rpm) as usize;

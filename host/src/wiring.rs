@@ -4,11 +4,13 @@ use hemopt_core::excitation::{OrderCoeffs, SpeedProfile};
 use hemopt_core::hem::DesignRatios;
 use hemopt_core::objective::Window;
 
-use crate::config::Config;
+use crate::config::{Config, Method};
 use crate::error::HemoptError;
+use crate::models::AnyIntegrator;
 use crate::models::{self, ModelKind, ModelVisitor};
 use crate::vehicle::full::{FullVehicleModel, FULL_STATES, FULL_STATE_NAMES};
 use crate::vehicle::powertrain::{PowertrainModel, POWERTRAIN_STATES, POWERTRAIN_STATE_NAMES};
+use hemopt_core::ode::Tolerances;
 
 /// The vertical engine force of eq. (11) (paper x axis, upward).
 pub fn vertical_engine_force(cfg: &Config) -> OrderCoeffs<f64> {
@@ -56,16 +58,32 @@ pub fn visit_vehicle<V: ModelVisitor>(
     v: V,
 ) -> Result<V::Out, HemoptError> {
     let frac = cfg.integrator.atol_frac;
+    let ic = &cfg.integrator;
+    let structured = ic.method == Method::Rosenbrock23;
     match kind {
         ModelKind::Powertrain => {
             let m = powertrain_model(cfg, design, profile)?;
             let atol = m.atol(models::X_REF, frac);
-            v.visit::<_, POWERTRAIN_STATES>(&m, atol, &POWERTRAIN_STATE_NAMES)
+            if structured {
+                // The core's Rosenbrock 2(3) with the linear solves done through the
+                // model's block structure: the same steps, a fraction of the work.
+                let tol = Tolerances::new(ic.rtol, atol, 1e-14, ic.h_max_s);
+                v.visit(&m, m.rosenbrock(tol), &POWERTRAIN_STATE_NAMES)
+            } else {
+                let integ = AnyIntegrator::<POWERTRAIN_STATES>::from_config(cfg, atol);
+                v.visit(&m, integ, &POWERTRAIN_STATE_NAMES)
+            }
         }
         _ => {
             let m = full_model(cfg, design, profile)?;
             let atol = m.atol(models::X_REF, frac);
-            v.visit::<_, FULL_STATES>(&m, atol, &FULL_STATE_NAMES)
+            if structured {
+                let tol = Tolerances::new(ic.rtol, atol, 1e-14, ic.h_max_s);
+                v.visit(&m, m.rosenbrock(tol), &FULL_STATE_NAMES)
+            } else {
+                let integ = AnyIntegrator::<FULL_STATES>::from_config(cfg, atol);
+                v.visit(&m, integ, &FULL_STATE_NAMES)
+            }
         }
     }
 }
@@ -109,7 +127,8 @@ pub fn simulate_vehicle(
         ModelKind::Powertrain => {
             let m = powertrain_model(cfg, design, profile)?;
             let atol = m.atol(models::X_REF, frac);
-            models::run_samples(cfg, &m, atol, window, &POWERTRAIN_STATE_NAMES, |t, y| {
+            let integ = AnyIntegrator::<POWERTRAIN_STATES>::from_config(cfg, atol);
+            models::run_samples(&m, integ, window, &POWERTRAIN_STATE_NAMES, |t, y| {
                 let s = m.sample(t, y);
                 rows.push(vec![
                     s.t_s,
@@ -126,7 +145,8 @@ pub fn simulate_vehicle(
         _ => {
             let m = full_model(cfg, design, profile)?;
             let atol = m.atol(models::X_REF, frac);
-            models::run_samples(cfg, &m, atol, window, &FULL_STATE_NAMES, |t, y| {
+            let integ = AnyIntegrator::<FULL_STATES>::from_config(cfg, atol);
+            models::run_samples(&m, integ, window, &FULL_STATE_NAMES, |t, y| {
                 let s = m.sample(t, y);
                 rows.push(vec![
                     s.t_s,
