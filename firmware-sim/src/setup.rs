@@ -22,9 +22,15 @@ pub const MASS_KG: f64 = 139.5 / 3.0;
 
 /// Vertical engine force, eq. (11) coefficients `[a1, a2, a3, a4]` (N·s²), as the
 /// host derives it (`hemopt::models::vertical_engine_force` with the default
-/// configuration): the second-order force `4·m·r·λ` of reciprocating mass
-/// `m = 0.55 kg`, crank radius `r = 0.043 m` and rod `l = 0.139 m`.
-pub const VERTICAL_FORCE: [f64; 4] = [0.0, 0.0, 4.0 * 0.55 * 0.043 * (0.043 / 0.139), 0.0];
+/// configuration): the default 60° V-4 of `docs/vehicle.md` (first order `a2`,
+/// second order `a3`; `a1` is the host's rounding residue, kept so that the
+/// firmware's inputs equal the host's bit for bit).
+pub const VERTICAL_FORCE: [f64; 4] = [
+    -5.792579359966981e-18,
+    0.023650000000000008,
+    0.012672007688900503,
+    0.0,
+];
 
 /// Fraction of the vertical engine force that drives the mass, with the sign that
 /// turns an upward engine force into mount extension (host `single.force_fraction`).

@@ -241,14 +241,18 @@ fn reference(
     let design = DesignRatios::new(ratios).unwrap();
     let m = models::single_model(&cfg, &design, profile).unwrap();
     let atol = m.atol(models::X_REF, cfg.integrator.atol_frac);
-    let j = models::run_objective::<_, SINGLE_STATES>(&cfg, &m, atol, window, &SINGLE_STATE_NAMES)
-        .unwrap()
-        .objective;
-    let mut series = Vec::new();
-    models::run_samples::<_, _, SINGLE_STATES>(
-        &cfg,
+    let j = models::run_objective(
         &m,
-        atol,
+        models::AnyIntegrator::<SINGLE_STATES>::from_config(&cfg, atol),
+        window,
+        &SINGLE_STATE_NAMES,
+    )
+    .unwrap()
+    .objective;
+    let mut series = Vec::new();
+    models::run_samples(
+        &m,
+        models::AnyIntegrator::<SINGLE_STATES>::from_config(&cfg, atol),
         window,
         &SINGLE_STATE_NAMES,
         |_, y| series.push(m.transmitted_force(y)),
@@ -262,9 +266,14 @@ fn reference_objective(ratios: [f64; 5], profile: SpeedProfile<f64>, window: &Wi
     let design = DesignRatios::new(ratios).unwrap();
     let m = models::single_model(&cfg, &design, profile).unwrap();
     let atol = m.atol(models::X_REF, cfg.integrator.atol_frac);
-    models::run_objective::<_, SINGLE_STATES>(&cfg, &m, atol, window, &SINGLE_STATE_NAMES)
-        .unwrap()
-        .objective
+    models::run_objective(
+        &m,
+        models::AnyIntegrator::<SINGLE_STATES>::from_config(&cfg, atol),
+        window,
+        &SINGLE_STATE_NAMES,
+    )
+    .unwrap()
+    .objective
 }
 
 fn run_up_f64(p: (f64, f64, f64, f64)) -> (SpeedProfile<f64>, Window<f64>) {
