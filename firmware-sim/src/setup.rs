@@ -22,7 +22,7 @@ pub const MASS_KG: f64 = 139.5 / 3.0;
 
 /// Vertical engine force, eq. (11) coefficients `[a1, a2, a3, a4]` (N·s²), as the
 /// host derives it (`hemopt::models::vertical_engine_force` with the default
-/// configuration): the default 60° V-4 of `docs/vehicle.md` (first order `a2`,
+/// configuration): the default 60° V-4 of `docs/model.md` (vehicle part) (first order `a2`,
 /// second order `a3`; `a1` is the host's rounding residue, kept so that the
 /// firmware's inputs equal the host's bit for bit).
 pub const VERTICAL_FORCE: [f64; 4] = [

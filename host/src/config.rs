@@ -207,7 +207,17 @@ impl Default for RunUpConfig {
 impl RunUpConfig {
     /// The speed profile.
     pub fn profile(&self) -> Result<SpeedProfile<f64>, ParamError> {
-        SpeedProfile::run_up(self.rpm_start, self.rpm_end, self.t_settle_s, self.t_ramp_s)
+        SpeedProfile::run_up(self.rpm_start, self.rpm_end, self.t_settle_s, self.t_ramp_s).map_err(
+            |e| ParamError {
+                // Name the fields as the configuration spells them.
+                field: match e.field {
+                    "run_up.t_settle" => "run_up.t_settle_s",
+                    "run_up.t_ramp" => "run_up.t_ramp_s",
+                    f => f,
+                },
+                ..e
+            },
+        )
     }
 }
 
@@ -346,9 +356,9 @@ pub struct Config {
     pub integrator: IntegratorConfig,
     /// The studies.
     pub reproduce: ReproduceConfig,
-    /// The V-4 engine's moving parts (eq. (11) coefficients; `vehicle.md`).
+    /// The V-4 engine's moving parts (eq. (11) coefficients; `model.md` (vehicle part)).
     pub engine: crate::engine::EngineConfig,
-    /// Engine, mounts, body, suspension of models No. 1 and 2 (`vehicle.md`).
+    /// Engine, mounts, body, suspension of models No. 1 and 2 (`model.md` (vehicle part)).
     pub vehicle: crate::vehicle::config::VehicleConfig,
 }
 
@@ -506,6 +516,15 @@ impl Config {
             self.run_up.t_settle_s,
             p.duration(),
         )
+        .map_err(|e| ParamError {
+            // The window's ends come from the run-up: name its fields.
+            field: match e.field {
+                "objective.t_end" => "run_up.t_settle_s + run_up.t_ramp_s",
+                "objective.t_start" => "run_up.t_settle_s",
+                f => f,
+            },
+            ..e
+        })
     }
 
     /// The force driving model No. 3 along the compression direction: the given
