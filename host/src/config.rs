@@ -322,16 +322,16 @@ impl Default for ReproduceConfig {
     fn default() -> Self {
         ReproduceConfig {
             budget: 300,
-            quick_budget: 40,
+            quick_budget: 100,
             seed: 1,
             study_rpm_min: 500.0,
             study_rpm_max: 5000.0,
             study_points: 19,
             quick_study_points: 4,
-            steady_tol: 2e-3,
+            steady_tol: 5e-3,
             steady_revolutions: 3,
-            steady_t_max_s: 3.0,
-            quick_steady_t_max_s: 1.0,
+            steady_t_max_s: 8.0,
+            quick_steady_t_max_s: 3.0,
             quick_t_ramp_s: 1.0,
             quick_t_settle_s: 0.2,
             fig4_bin_rpm: 50.0,
@@ -435,7 +435,21 @@ impl Config {
         self.engine
             .validate()
             .map_err(|e| HemoptError::Vehicle(e.into()))?;
-        self.vehicle.validate().map_err(HemoptError::Vehicle)?;
+        self.vehicle.validate().map_err(|e| {
+            // Name the field with its table, as the configuration spells it.
+            HemoptError::Vehicle(match e {
+                crate::vehicle::VehicleError::Config {
+                    field,
+                    value,
+                    allowed,
+                } => crate::vehicle::VehicleError::Config {
+                    field: format!("vehicle.{field}"),
+                    value,
+                    allowed,
+                },
+                e => e,
+            })
+        })?;
         let r = &self.reproduce;
         let count = |name: &'static str, v: u64, lo: f64, hi: f64| {
             ParamError::check(name, v as f64, lo, hi, false)

@@ -223,6 +223,15 @@ pub fn scaled_parameter(cfg: &Config, name: &str, factor: f64) -> Result<Config,
         }
     };
     *slot *= factor;
+    // In models No. 1 and 2 each mount carries its own rubber (per direction);
+    // K_r and C_r scale it there too, as the K_r design ratio does.
+    for m in c.vehicle.powertrain.mounts.iter_mut() {
+        match name {
+            "K_r" => m.stiffness_n_per_m.iter_mut().for_each(|k| *k *= factor),
+            "C_r" => m.damping_n_s_per_m.iter_mut().for_each(|k| *k *= factor),
+            _ => {}
+        }
+    }
     c.validate()?;
     Ok(c)
 }
@@ -462,4 +471,46 @@ pub fn run_up_curve(
             bin_rpm,
         },
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rubber_parameters_scale_every_mount_of_the_vehicle_too() {
+        let c0 = Config::default();
+        let c = scaled_parameter(&c0, "K_r", 2.0).unwrap();
+        assert_eq!(c.hem.k_r, 2.0 * c0.hem.k_r);
+        for (a, b) in c
+            .vehicle
+            .powertrain
+            .mounts
+            .iter()
+            .zip(&c0.vehicle.powertrain.mounts)
+        {
+            for (x, y) in a.stiffness_n_per_m.iter().zip(&b.stiffness_n_per_m) {
+                assert_eq!(*x, 2.0 * y);
+            }
+            assert_eq!(a.damping_n_s_per_m, b.damping_n_s_per_m);
+        }
+        let c = scaled_parameter(&c0, "C_r", 0.5).unwrap();
+        assert_eq!(
+            c.vehicle.powertrain.mounts[1].damping_n_s_per_m[2],
+            0.5 * c0.vehicle.powertrain.mounts[1].damping_n_s_per_m[2]
+        );
+    }
+
+    #[test]
+    fn a_bell_plate_larger_than_the_mount_is_refused_and_unknown_names_are_input_errors() {
+        let c0 = Config::default();
+        assert!(matches!(
+            scaled_parameter(&c0, "A_b", 2.0),
+            Err(HemoptError::Param(e)) if e.field == "hem.a_b"
+        ));
+        assert!(matches!(
+            scaled_parameter(&c0, "X_q", 2.0),
+            Err(HemoptError::Input { .. })
+        ));
+    }
 }
