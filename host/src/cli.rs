@@ -63,7 +63,7 @@ pub struct ModesArgs {
     #[arg(long)]
     pub rubber_only: bool,
     /// Design ratios K_r,C_1,I_i,R_i,C_b, each in [0.5, 2].
-    #[arg(long, default_value = "1,1,1,1,1")]
+    #[arg(long, default_value = "1,1,1,1,1", allow_hyphen_values = true)]
     pub ratios: String,
 }
 
@@ -74,10 +74,10 @@ pub struct OptimizeArgs {
     #[arg(long)]
     pub model: u8,
     /// Objective evaluations (default: reproduce.budget of the configuration).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub budget: Option<u64>,
     /// Seed (default: reproduce.seed of the configuration).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub seed: Option<u64>,
 }
 
@@ -91,7 +91,7 @@ pub struct ReproduceArgs {
     #[arg(long)]
     pub quick: bool,
     /// Seed of the optimizations (default: reproduce.seed of the configuration).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub seed: Option<u64>,
 }
 
@@ -124,13 +124,13 @@ pub struct DtsBenchArgs {
     #[arg(long)]
     pub function: String,
     /// Independent runs.
-    #[arg(long, default_value_t = 100)]
+    #[arg(long, default_value_t = 100, allow_negative_numbers = true)]
     pub runs: usize,
     /// Seed of the first run (run i uses seed + i).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
     pub seed: u64,
     /// Evaluation budget per run.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub budget: Option<u64>,
 }
 
@@ -138,16 +138,16 @@ pub struct DtsBenchArgs {
 #[derive(Debug, Args)]
 pub struct DynstiffArgs {
     /// Displacement amplitude of the upper end (mm).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub amplitude_mm: f64,
     /// Lowest frequency (Hz).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
     pub fmin: f64,
     /// Highest frequency (Hz).
-    #[arg(long, default_value_t = 250.0)]
+    #[arg(long, default_value_t = 250.0, allow_hyphen_values = true)]
     pub fmax: f64,
     /// Number of frequencies (log-spaced).
-    #[arg(long, default_value_t = 60)]
+    #[arg(long, default_value_t = 60, allow_negative_numbers = true)]
     pub points: usize,
     /// SVG plot to write (the CSV goes beside it).
     #[arg(long, default_value = "hemopt-out/dynstiff.svg")]
@@ -161,7 +161,7 @@ pub struct ObjectiveArgs {
     #[arg(long)]
     pub model: u8,
     /// Design ratios K_r,C_1,I_i,R_i,C_b, each in [0.5, 2].
-    #[arg(long, default_value = "1,1,1,1,1")]
+    #[arg(long, default_value = "1,1,1,1,1", allow_hyphen_values = true)]
     pub ratios: String,
 }
 
@@ -172,16 +172,16 @@ pub struct SimulateArgs {
     #[arg(long)]
     pub model: u8,
     /// Constant engine speed (rpm); without it, the configured run-up.
-    #[arg(long, conflicts_with = "run_up")]
+    #[arg(long, conflicts_with = "run_up", allow_hyphen_values = true)]
     pub rpm: Option<f64>,
     /// The configured run-up (the default).
     #[arg(long)]
     pub run_up: bool,
     /// Duration at constant speed (s).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
     pub duration: f64,
     /// Design ratios K_r,C_1,I_i,R_i,C_b, each in [0.5, 2].
-    #[arg(long, default_value = "1,1,1,1,1")]
+    #[arg(long, default_value = "1,1,1,1,1", allow_hyphen_values = true)]
     pub ratios: String,
     /// CSV file to write.
     #[arg(long)]
@@ -274,16 +274,17 @@ fn dynstiff(cfg: &Config, a: &DynstiffArgs, json_out: bool) -> Result<(), Hemopt
         ));
     }
     let hem = cfg.hem.params()?;
-    let freqs = crate::dynstiff::log_frequencies(fmin, fmax, a.points);
-    let settings = crate::dynstiff::DynStiffSettings::default();
-    let pts = crate::dynstiff::sweep(&hem, amp_mm * 1e-3, &freqs, &settings)
-        .map_err(|e| HemoptError::sim(e, &hemopt_core::hem::HEM_STATE_NAMES))?;
-    // Outputs: CSV beside the SVG, each written atomically.
+    // Outputs: CSV beside the SVG, each written atomically; the folder is checked
+    // before the sweep.
     if let Some(dir) = a.out.parent() {
         if !dir.as_os_str().is_empty() {
             crate::output::ensure_dir(dir)?;
         }
     }
+    let freqs = crate::dynstiff::log_frequencies(fmin, fmax, a.points);
+    let settings = crate::dynstiff::DynStiffSettings::default();
+    let pts = crate::dynstiff::sweep(&hem, amp_mm * 1e-3, &freqs, &settings)
+        .map_err(|e| HemoptError::sim(e, &hemopt_core::hem::HEM_STATE_NAMES))?;
     let csv_path = a.out.with_extension("csv");
     let rows: Vec<Vec<f64>> = pts
         .iter()
@@ -418,7 +419,17 @@ fn simulate(cfg: &Config, a: &SimulateArgs, json_out: bool) -> Result<(), Hemopt
                 cfg.objective.cutoff_hz,
                 0.0,
                 d,
-            )?;
+            )
+            .map_err(|e| match e.field {
+                "objective.t_start" => input(
+                    "--duration",
+                    format!(
+                        "{d} is shorter than one sample: allowed [{}, 600]",
+                        1.0 / cfg.objective.sample_rate_hz
+                    ),
+                ),
+                _ => e.into(),
+            })?;
             (p, w)
         }
         None => (cfg.run_up.profile()?, cfg.window()?),

@@ -9,8 +9,10 @@ pub enum HemoptError {
     /// A parameter out of its allowed range.
     #[error("{0}")]
     Param(#[from] ParamError),
-    /// A configuration file that does not parse or has unknown keys.
-    #[error("configuration: {message}{}", location(span, source_text))]
+    /// A configuration file that does not parse or has unknown keys. Shown on one
+    /// line: the key (from the text at the span), the parser's first line, the line
+    /// number.
+    #[error("configuration: {}", describe(message, span, source_text))]
     Config {
         /// The parser's message.
         message: String,
@@ -48,14 +50,55 @@ pub enum HemoptError {
     },
 }
 
-fn location(span: &Option<(usize, usize)>, text: &str) -> String {
-    match span {
-        Some((start, _)) => {
-            let line = text[..(*start).min(text.len())].matches('\n').count() + 1;
-            format!(" (line {line})")
-        }
-        None => String::new(),
+/// `key: first line of the message (line N)`, each part when known.
+fn describe(message: &str, span: &Option<(usize, usize)>, text: &str) -> String {
+    let first = message.lines().next().unwrap_or("").trim();
+    let first = if first.is_empty() {
+        "invalid TOML"
+    } else {
+        first
+    };
+    let Some((start, _)) = *span else {
+        return first.to_string();
+    };
+    let start = (0..=start.min(text.len()))
+        .rev()
+        .find(|&i| text.is_char_boundary(i))
+        .unwrap_or(0);
+    let before = text.get(..start).unwrap_or("");
+    let line_no = before.matches('\n').count() + 1;
+    match key_at(text, line_no) {
+        Some(key) => format!("{key}: {first} (line {line_no})"),
+        None => format!("{first} (line {line_no})"),
     }
+}
+
+/// The dotted key that line `line_no` (from 1) of a TOML text sets or opens:
+/// `table.key` for `key = …` under `[table]`, `table` for a header.
+fn key_at(text: &str, line_no: usize) -> Option<String> {
+    let lines: Vec<&str> = text.lines().collect();
+    let line = lines.get(line_no.checked_sub(1)?)?.trim();
+    let header = |l: &str| -> Option<String> {
+        let l = l.trim();
+        if !l.starts_with('[') {
+            return None;
+        }
+        let name = l.trim_start_matches('[');
+        let name = name.split(']').next().unwrap_or("").trim();
+        (!name.is_empty()).then(|| name.to_string())
+    };
+    if line.starts_with('[') {
+        return header(line);
+    }
+    let key = line.split('=').next()?.trim().trim_matches('"');
+    if key.is_empty() || !line.contains('=') {
+        return None;
+    }
+    let table = lines.iter().take(line_no - 1).rev().find_map(|l| header(l));
+    Some(match table {
+        Some(t) => format!("{t}.{key}"),
+        None => key.to_string(),
+    })
 }
 
 fn state_hint(e: &OdeError, names: &[&str]) -> String {

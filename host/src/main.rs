@@ -11,10 +11,24 @@ fn main() {
                     std::process::exit(0);
                 }
                 _ => {
-                    // One line: clap's first line names the argument and what is allowed.
+                    // One line: clap's first line names the argument and what is allowed;
+                    // when it ends in a colon, the indented lines after it are the list
+                    // it announces (e.g. the missing arguments).
                     let text = e.to_string();
-                    let line = text.lines().next().unwrap_or("invalid arguments");
-                    eprintln!("hemopt: {}", line.trim_start_matches("error: "));
+                    let mut lines = text.lines();
+                    let mut line = lines
+                        .next()
+                        .unwrap_or("invalid arguments")
+                        .trim_start_matches("error: ")
+                        .to_string();
+                    if line.ends_with(':') {
+                        let items: Vec<&str> = lines
+                            .take_while(|l| l.starts_with(' ') && !l.trim().is_empty())
+                            .map(str::trim)
+                            .collect();
+                        line = format!("{line} {}", items.join(", "));
+                    }
+                    eprintln!("hemopt: {}", line.trim_end());
                     std::process::exit(2);
                 }
             }
