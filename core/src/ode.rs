@@ -112,6 +112,18 @@ fn check_span<R: Real>(t: R, t_end: R) -> Result<(), OdeError> {
     }
 }
 
+/// The fewest equal sub-steps not longer than `h` that cover `span`, and their
+/// length (the rounding of `span / h` is tolerated).
+fn fixed_substeps<R: Real>(span: R, h: R) -> (u64, R) {
+    let ratio = span / h;
+    let mut n = ratio.floor().to_f64() as u64;
+    if R::of(n as f64) < ratio * (R::ONE - R::of(64.0) * R::EPSILON) {
+        n += 1;
+    }
+    let n = n.max(1);
+    (n, span / R::of(n as f64))
+}
+
 fn first_non_finite<R: Real, const N: usize>(y: &[R; N]) -> Option<usize> {
     y.iter().position(|v| !v.is_finite())
 }
@@ -185,14 +197,7 @@ impl<R: Real, const N: usize> Integrator<R, N> for Rk4<R> {
         if span == R::ZERO {
             return Ok(());
         }
-        // Fewest equal sub-steps not longer than h (tolerate rounding of span/h).
-        let ratio = span / self.h;
-        let mut n = ratio.floor().to_f64() as u64;
-        if R::of(n as f64) < ratio * (R::ONE - R::of(64.0) * R::EPSILON) {
-            n += 1;
-        }
-        let n = n.max(1);
-        let h = span / R::of(n as f64);
+        let (n, h) = fixed_substeps(span, self.h);
         let t0 = *t;
         for k in 0..n {
             let tk = t0 + R::of(k as f64) * h;
@@ -590,13 +595,7 @@ impl<R: Real, const N: usize> Integrator<R, N> for Rosenbrock23<R, N> {
         let mut h_fixed = R::ZERO;
         if let StepMode::Fixed(h) = self.mode {
             if span > R::ZERO {
-                let ratio = span / h;
-                let mut n = ratio.floor().to_f64() as u64;
-                if R::of(n as f64) < ratio * (R::ONE - R::of(64.0) * R::EPSILON) {
-                    n += 1;
-                }
-                n_fixed = n.max(1);
-                h_fixed = span / R::of(n_fixed as f64);
+                (n_fixed, h_fixed) = fixed_substeps(span, h);
             }
         } else if let Some(tol) = &tol {
             if self.h <= R::ZERO {

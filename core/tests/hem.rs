@@ -3,38 +3,17 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // test code may fail loudly
 
 use hemopt_core::hem::{
-    Decoupler, DesignRatios, HemParams, HemRaw, Shaker, HEM_STATES, P_1, P_2, Q_D, Q_I, X_D,
+    DesignRatios, HemParams, HemRaw, Shaker, HEM_STATES, P_1, P_2, Q_D, Q_I, X_D,
 };
 use hemopt_core::ode::{Dopri5, Integrator, System, Tolerances};
 
+/// The baseline mount with the turbulent inertia-track loss of variant B, so that
+/// every nonlinear term of eqs. (4)–(6) is active.
 fn raw() -> HemRaw<f64> {
     HemRaw {
-        k_r: 512.95e3,
-        c_r: 198.0,
-        a_m: 3e-3,
-        a_p: 3e-3,
-        a_b: 1.59e-3,
-        a_d: 1e-3,
-        c_1: 2.06e-11,
-        c_2: 2e-9,
-        c_b: 1e-12,
-        i_i: 6.98e6,
         r_i: 1.5e8,
         r_i_turb: 8e11,
-        i_d: 5e4,
-        r_d: 2e7,
-        r_d_turb: 5e9,
-        i_b: 2.3e4,
-        r_b: 1e6,
-        r_b_turb: 4e10,
-        x_dmax: 5e-4,
-        r_0: 1e-3,
-        x_0: 2.5e-5,
-        q_0: 1e-9,
-        p_0: 1e3,
-        x_1: 5e-6,
-        bell: true,
-        decoupler: Decoupler::Nonlinear,
+        ..HemRaw::baseline()
     }
 }
 

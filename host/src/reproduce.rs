@@ -443,6 +443,11 @@ fn report_markdown(cfg: &Config, r: &Reproduction) -> String {
         rc.rpm_start, rc.rpm_end, rc.t_ramp_s, rc.t_settle_s, cfg.objective.cutoff_hz,
         cfg.reproduce.budget, t.evaluations[0], t.evaluations[1], t.evaluations[2]
     );
+    let _ = writeln!(
+        s,
+        "Baseline objectives (all ratios 1): model No. 1 {:.4e} (m/s²)², model No. 2 {:.4e} N², model No. 3 {:.4e} N².\n",
+        t.baseline_objectives[0], t.baseline_objectives[1], t.baseline_objectives[2]
+    );
     let _ = writeln!(s, "## Table I\n");
     s.push_str(&table1_markdown(t));
     let _ = writeln!(s, "\n## Comparison with the paper\n");
@@ -492,6 +497,17 @@ fn report_markdown(cfg: &Config, r: &Reproduction) -> String {
         "- The losses of the simplified models against model No. 1 are {:.1} % (model No. 2) and {:.1} % (model No. 3), against the paper's ≈ 3 % and ≈ 9 %.",
         g1 - a2,
         g1 - a3
+    );
+    let kr: Vec<f64> = t
+        .rows
+        .iter()
+        .filter(|x| x.point == "G")
+        .map(|x| x.ratios[0])
+        .collect();
+    let _ = writeln!(
+        s,
+        "- The global optima put K_r at {} (paper: 0.51, 0.57, 0.51): a softer rubber is what every model asks for first.",
+        kr.iter().map(|k| format!("{k:.2}")).collect::<Vec<_>>().join(", ")
     );
     let best_transfer = t
         .rows
