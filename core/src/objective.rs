@@ -31,7 +31,7 @@ pub struct Biquad<R: Real> {
 impl<R: Real> Biquad<R> {
     /// Butterworth low-pass with cut-off `fc` (Hz) at sample rate `fs` (Hz).
     pub fn butterworth_lowpass(fc: R, fs: R) -> Self {
-        let k = (R::PI * fc / fs).sin() / (R::PI * fc / fs).cos();
+        let k = tan_series(R::PI * fc / fs);
         let s2 = R::of(2.0).sqrt();
         let norm = R::ONE / (R::ONE + s2 * k + k * k);
         let b0 = k * k * norm;
@@ -52,6 +52,25 @@ impl<R: Real> Biquad<R> {
         self.z2 = self.b2 * x - self.a2 * y;
         y
     }
+}
+
+/// `tan x` for `0 ≤ x ≤ 1.45` (the pre-warping of a cut-off below 0.46·f_s) from
+/// the Taylor series of sine and cosine to the 25th and 24th power (relative error
+/// below 1e-12). Written out because libm's single-precision sine and cosine evaluate in
+/// f64, which on a Cortex-M4F links several KiB of software f64 into firmware for a
+/// value computed once per filter.
+fn tan_series<R: Real>(x: R) -> R {
+    let x2 = x * x;
+    let (mut s, mut ts) = (x, x);
+    let (mut c, mut tc) = (R::ONE, R::ONE);
+    for k in 1..=12u32 {
+        let a = R::of(f64::from(2 * k));
+        ts = -ts * x2 / (a * (a + R::ONE));
+        tc = -tc * x2 / ((a - R::ONE) * a);
+        s += ts;
+        c += tc;
+    }
+    s / c
 }
 
 /// Where and how a signal is sampled and averaged.
@@ -238,6 +257,18 @@ mod tests {
             }
             let gain2 = 2.0 * p / f64::from(n);
             assert!((gain2 - expect).abs() < 0.01, "f = {f}: |H|² = {gain2}");
+        }
+    }
+
+    #[test]
+    fn tangent_series_matches_libm_over_the_allowed_cutoffs() {
+        for k in 0..=145 {
+            let x = f64::from(k) * 0.01;
+            let t = tan_series(x);
+            assert!(
+                (t - x.tan()).abs() <= 1e-13 * x.tan().max(1.0),
+                "x = {x}: {t}"
+            );
         }
     }
 
