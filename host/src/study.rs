@@ -60,7 +60,7 @@ pub fn optimize(
     let mut opts = DriverOptions::for_dimension(N_DESIGN);
     opts.config.budget = budget;
     opts.progress = progress;
-    let d_min = opts.config.elite_separation;
+    let d_min = opts.config.d_min;
     let f = |x: &[f64; N_DESIGN]| -> Result<f64, HemoptError> {
         let d = DesignRatios::new(*x)?;
         Ok(models::evaluate(cfg, kind, &d)?.objective)
@@ -80,7 +80,7 @@ pub fn optimize(
         termination: out.termination.as_str(),
         failed_evaluations: out.non_finite,
         seed,
-        d_min: opts.config.elite_separation.max(d_min),
+        d_min,
     })
 }
 
