@@ -10,6 +10,9 @@ use crate::models::AnyIntegrator;
 use crate::models::{self, ModelKind, ModelVisitor};
 use crate::vehicle::full::{FullVehicleModel, FULL_STATES, FULL_STATE_NAMES};
 use crate::vehicle::powertrain::{PowertrainModel, POWERTRAIN_STATES, POWERTRAIN_STATE_NAMES};
+use crate::vehicle::VehicleRosenbrock;
+use hemopt_core::objective::Model;
+use hemopt_core::ode::Integrator;
 use hemopt_core::ode::Tolerances;
 
 /// The vertical engine force of eq. (11) (paper x axis, upward).
@@ -49,6 +52,46 @@ pub fn full_model(
     .map_err(HemoptError::Vehicle)
 }
 
+/// A vehicle model whose Rosenbrock linear solves can go through its block
+/// structure.
+trait StructuredSolve<const N: usize>: Model<f64, N> + Sync {
+    fn structured(&self, tol: Tolerances<f64, N>) -> VehicleRosenbrock<'_, N>;
+}
+
+impl StructuredSolve<POWERTRAIN_STATES> for PowertrainModel {
+    fn structured(
+        &self,
+        tol: Tolerances<f64, POWERTRAIN_STATES>,
+    ) -> VehicleRosenbrock<'_, POWERTRAIN_STATES> {
+        self.rosenbrock(tol)
+    }
+}
+
+impl StructuredSolve<FULL_STATES> for FullVehicleModel {
+    fn structured(&self, tol: Tolerances<f64, FULL_STATES>) -> VehicleRosenbrock<'_, FULL_STATES> {
+        self.rosenbrock(tol)
+    }
+}
+
+/// Hand `m` to `v` with the configured integrator: for Rosenbrock 2(3), the core's
+/// method with the linear solves done through the model's block structure (the
+/// same steps, a fraction of the work).
+fn visit_with<M: StructuredSolve<N>, V: ModelVisitor, const N: usize>(
+    cfg: &Config,
+    m: &M,
+    atol: [f64; N],
+    names: &'static [&'static str],
+    v: V,
+) -> Result<V::Out, HemoptError> {
+    let ic = &cfg.integrator;
+    if ic.method == Method::Rosenbrock23 {
+        let tol = Tolerances::new(ic.rtol, atol, 1e-14, ic.h_max_s);
+        v.visit(m, m.structured(tol), names)
+    } else {
+        v.visit(m, AnyIntegrator::<N>::from_config(cfg, atol), names)
+    }
+}
+
 /// Build vehicle model `kind` (No. 1 or No. 2) and hand it to `v`.
 pub fn visit_vehicle<V: ModelVisitor>(
     cfg: &Config,
@@ -58,33 +101,39 @@ pub fn visit_vehicle<V: ModelVisitor>(
     v: V,
 ) -> Result<V::Out, HemoptError> {
     let frac = cfg.integrator.atol_frac;
-    let ic = &cfg.integrator;
-    let structured = ic.method == Method::Rosenbrock23;
     match kind {
         ModelKind::Powertrain => {
             let m = powertrain_model(cfg, design, profile)?;
             let atol = m.atol(models::X_REF, frac);
-            if structured {
-                // The core's Rosenbrock 2(3) with the linear solves done through the
-                // model's block structure: the same steps, a fraction of the work.
-                let tol = Tolerances::new(ic.rtol, atol, 1e-14, ic.h_max_s);
-                v.visit(&m, m.rosenbrock(tol), &POWERTRAIN_STATE_NAMES)
-            } else {
-                let integ = AnyIntegrator::<POWERTRAIN_STATES>::from_config(cfg, atol);
-                v.visit(&m, integ, &POWERTRAIN_STATE_NAMES)
-            }
+            visit_with(cfg, &m, atol, &POWERTRAIN_STATE_NAMES, v)
         }
         _ => {
             let m = full_model(cfg, design, profile)?;
             let atol = m.atol(models::X_REF, frac);
-            if structured {
-                let tol = Tolerances::new(ic.rtol, atol, 1e-14, ic.h_max_s);
-                v.visit(&m, m.rosenbrock(tol), &FULL_STATE_NAMES)
-            } else {
-                let integ = AnyIntegrator::<FULL_STATES>::from_config(cfg, atol);
-                v.visit(&m, integ, &FULL_STATE_NAMES)
-            }
+            visit_with(cfg, &m, atol, &FULL_STATE_NAMES, v)
         }
+    }
+}
+
+/// Hands every sample of a run to a row builder.
+struct SamplesVisitor<'a, F> {
+    window: &'a Window<f64>,
+    row: F,
+}
+
+impl<F: FnMut(f64, &[f64]) -> Vec<f64>> ModelVisitor for SamplesVisitor<'_, F> {
+    type Out = Vec<Vec<f64>>;
+    fn visit<M: Model<f64, N> + Sync, I: Integrator<f64, N>, const N: usize>(
+        mut self,
+        model: &M,
+        integ: I,
+        names: &'static [&'static str],
+    ) -> Result<Vec<Vec<f64>>, HemoptError> {
+        let mut rows = Vec::new();
+        models::run_samples(model, integ, self.window, names, |t, y| {
+            rows.push((self.row)(t, y));
+        })?;
+        Ok(rows)
     }
 }
 
@@ -122,15 +171,15 @@ pub fn simulate_vehicle(
     window: &Window<f64>,
 ) -> Result<(Vec<&'static str>, Vec<Vec<f64>>), HemoptError> {
     let frac = cfg.integrator.atol_frac;
-    let mut rows = Vec::new();
-    let header = match kind {
+    match kind {
         ModelKind::Powertrain => {
             let m = powertrain_model(cfg, design, profile)?;
             let atol = m.atol(models::X_REF, frac);
-            let integ = AnyIntegrator::<POWERTRAIN_STATES>::from_config(cfg, atol);
-            models::run_samples(&m, integ, window, &POWERTRAIN_STATE_NAMES, |t, y| {
-                let s = m.sample(t, y);
-                rows.push(vec![
+            let row = |t: f64, y: &[f64]| {
+                let mut state = [0.0; POWERTRAIN_STATES];
+                state.copy_from_slice(y);
+                let s = m.sample(t, &state);
+                vec![
                     s.t_s,
                     s.rpm,
                     s.ground_vertical_force_n,
@@ -138,17 +187,20 @@ pub fn simulate_vehicle(
                     s.mount2_vertical_force_n,
                     s.mount3_vertical_force_n,
                     s.engine_vertical_m,
-                ]);
-            })?;
-            POWERTRAIN_COLUMNS.to_vec()
+                ]
+            };
+            let v = SamplesVisitor { window, row };
+            let rows = visit_with(cfg, &m, atol, &POWERTRAIN_STATE_NAMES, v)?;
+            Ok((POWERTRAIN_COLUMNS.to_vec(), rows))
         }
         _ => {
             let m = full_model(cfg, design, profile)?;
             let atol = m.atol(models::X_REF, frac);
-            let integ = AnyIntegrator::<FULL_STATES>::from_config(cfg, atol);
-            models::run_samples(&m, integ, window, &FULL_STATE_NAMES, |t, y| {
-                let s = m.sample(t, y);
-                rows.push(vec![
+            let row = |t: f64, y: &[f64]| {
+                let mut state = [0.0; FULL_STATES];
+                state.copy_from_slice(y);
+                let s = m.sample(t, &state);
+                vec![
                     s.t_s,
                     s.rpm,
                     s.seat_acceleration_m_s2,
@@ -159,10 +211,11 @@ pub fn simulate_vehicle(
                     s.body_heave_m,
                     s.body_roll_rad,
                     s.body_pitch_rad,
-                ]);
-            })?;
-            FULL_COLUMNS.to_vec()
+                ]
+            };
+            let v = SamplesVisitor { window, row };
+            let rows = visit_with(cfg, &m, atol, &FULL_STATE_NAMES, v)?;
+            Ok((FULL_COLUMNS.to_vec(), rows))
         }
-    };
-    Ok((header, rows))
+    }
 }

@@ -144,3 +144,55 @@ fn config_print_default_parses_back_to_the_same_configuration() {
     let parsed = hemopt::config::Config::from_toml(&out).unwrap();
     assert_eq!(parsed, hemopt::config::Config::default());
 }
+
+#[test]
+fn simulate_writes_seat_acceleration_mount_forces_and_speed_for_the_vehicle_models() {
+    let dir = tempfile::tempdir().unwrap();
+    for (model, signal) in [
+        ("1", "seat_acceleration_m_s2"),
+        ("2", "ground_vertical_force_n"),
+    ] {
+        let csv = dir.path().join(format!("m{model}.csv"));
+        let v = json(&[
+            "simulate",
+            "--model",
+            model,
+            "--rpm",
+            "2500",
+            "--duration",
+            "0.1",
+            "--out",
+            csv.to_str().unwrap(),
+            "--json",
+        ]);
+        assert_eq!(v["samples"].as_u64(), Some(201));
+        let text = std::fs::read_to_string(&csv).unwrap();
+        let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+        for col in [
+            "t_s",
+            "rpm",
+            signal,
+            "mount1_vertical_force_n",
+            "mount3_vertical_force_n",
+        ] {
+            assert!(
+                header.contains(&col),
+                "model {model}: no column {col} in {header:?}"
+            );
+        }
+        let last: Vec<f64> = text
+            .lines()
+            .last()
+            .unwrap()
+            .split(',')
+            .map(|x| x.parse().unwrap())
+            .collect();
+        assert!(last.iter().all(|x| x.is_finite()));
+        assert_eq!(last[1], 2500.0);
+        let k = header.iter().position(|c| *c == signal).unwrap();
+        assert!(
+            last[k] != 0.0,
+            "model {model}: {signal} is still zero at the end"
+        );
+    }
+}
