@@ -144,6 +144,48 @@ impl<R: Real> HemRaw<R> {
     }
 }
 
+/// Number of real-valued mount parameters in [`HemRaw::values`].
+pub const HEM_VALUES: usize = 24;
+
+/// Names of [`HemRaw::values`], in order, as in the configuration.
+pub const HEM_VALUE_NAMES: [&str; HEM_VALUES] = [
+    "k_r", "c_r", "a_m", "a_p", "a_b", "a_d", "c_1", "c_2", "c_b", "i_i", "r_i", "r_i_turb", "i_d",
+    "r_d", "r_d_turb", "i_b", "r_b", "r_b_turb", "x_dmax", "r_0", "x_0", "q_0", "p_0", "x_1",
+];
+
+impl<R: Real> HemRaw<R> {
+    /// The real-valued parameters in the order of [`HEM_VALUE_NAMES`] (for reports
+    /// and for comparing two parameter sets field by field).
+    pub fn values(&self) -> [R; HEM_VALUES] {
+        [
+            self.k_r,
+            self.c_r,
+            self.a_m,
+            self.a_p,
+            self.a_b,
+            self.a_d,
+            self.c_1,
+            self.c_2,
+            self.c_b,
+            self.i_i,
+            self.r_i,
+            self.r_i_turb,
+            self.i_d,
+            self.r_d,
+            self.r_d_turb,
+            self.i_b,
+            self.r_b,
+            self.r_b_turb,
+            self.x_dmax,
+            self.r_0,
+            self.x_0,
+            self.q_0,
+            self.p_0,
+            self.x_1,
+        ]
+    }
+}
+
 /// Validated mount parameters: a `HemParams` that exists is physically valid.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HemParams<R: Real> {

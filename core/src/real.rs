@@ -252,6 +252,7 @@ impl Real for f32 {
 
 #[cfg(test)]
 mod tests {
+    extern crate std;
     use super::Real;
 
     /// Largest error of the f32 path against f64 libm over a grid: relative to
@@ -317,6 +318,9 @@ mod tests {
                 tol_libm
             };
             let e = worst_err(a, b, lo, hi, floor);
+            if std::env::var_os("HEMOPT_REAL_REPORT").is_some() {
+                std::println!("[{lo}, {hi}] floor {floor}: error {e:e}");
+            }
             assert!(e < tol, "error {e} over [{lo}, {hi}] exceeds {tol}");
         }
     }

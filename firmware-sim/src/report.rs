@@ -170,35 +170,7 @@ pub fn inputs() {
     int("input.tuning_budget", setup::TUNING_BUDGET);
     int("input.tuning_seed", setup::TUNING_SEED);
     let raw = hemopt_core::hem::HemRaw::<f32>::baseline();
-    reals(
-        "input.hem",
-        &[
-            raw.k_r,
-            raw.c_r,
-            raw.a_m,
-            raw.a_p,
-            raw.a_b,
-            raw.a_d,
-            raw.c_1,
-            raw.c_2,
-            raw.c_b,
-            raw.i_i,
-            raw.r_i,
-            raw.r_i_turb,
-            raw.i_d,
-            raw.r_d,
-            raw.r_d_turb,
-            raw.i_b,
-            raw.r_b,
-            raw.r_b_turb,
-            raw.x_dmax,
-            raw.r_0,
-            raw.x_0,
-            raw.q_0,
-            raw.p_0,
-            raw.x_1,
-        ],
-    );
+    reals("input.hem", &raw.values());
 }
 
 /// SysTick ticks against instructions, from a loop of known length.

@@ -28,7 +28,7 @@ use std::sync::OnceLock;
 use hemopt::config::{Config, Method};
 use hemopt::models;
 use hemopt_core::excitation::SpeedProfile;
-use hemopt_core::hem::{DesignRatios, HemRaw};
+use hemopt_core::hem::{DesignRatios, HemRaw, HEM_VALUE_NAMES};
 use hemopt_core::objective::Window;
 use hemopt_core::single::{SINGLE_STATES, SINGLE_STATE_NAMES};
 use hemopt_firmware_sim::{setup, tuning};
@@ -313,39 +313,14 @@ fn firmware_inputs_equal_the_host_inputs() {
         );
     }
     let raw = cfg.hem.raw();
-    let host_hem = [
-        raw.k_r,
-        raw.c_r,
-        raw.a_m,
-        raw.a_p,
-        raw.a_b,
-        raw.a_d,
-        raw.c_1,
-        raw.c_2,
-        raw.c_b,
-        raw.i_i,
-        raw.r_i,
-        raw.r_i_turb,
-        raw.i_d,
-        raw.r_d,
-        raw.r_d_turb,
-        raw.i_b,
-        raw.r_b,
-        raw.r_b_turb,
-        raw.x_dmax,
-        raw.r_0,
-        raw.x_0,
-        raw.q_0,
-        raw.p_0,
-        raw.x_1,
-    ];
+    let host_hem = raw.values();
     let fw_hem = fw.reals("input.hem");
     assert_eq!(fw_hem.len(), host_hem.len());
-    for (i, (a, b)) in fw_hem.iter().zip(host_hem.iter()).enumerate() {
+    for ((a, b), name) in fw_hem.iter().zip(host_hem.iter()).zip(HEM_VALUE_NAMES) {
         assert_eq!(
             a.to_bits(),
             f32of(*b).to_bits(),
-            "mount parameter {i}: {a:e} vs {b:e}"
+            "mount parameter hem.{name}: {a:e} vs {b:e}"
         );
     }
     assert_eq!(
