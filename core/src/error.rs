@@ -104,6 +104,8 @@ pub enum OdeError {
     },
     /// The requested span was empty, reversed or not finite.
     InvalidSpan,
+    /// A stiff method was given a system without an analytic Jacobian.
+    NoJacobian,
 }
 
 impl core::fmt::Display for OdeError {
@@ -122,6 +124,7 @@ impl core::fmt::Display for OdeError {
                 write!(f, "singular iteration matrix at t = {t:.6} s")
             }
             OdeError::InvalidSpan => write!(f, "invalid integration span"),
+            OdeError::NoJacobian => write!(f, "the system has no analytic Jacobian"),
         }
     }
 }

@@ -13,8 +13,8 @@
 //! is the classical inertia-track-and-decoupler mount.
 
 use crate::error::ParamError;
-use crate::linalg::at;
 use crate::real::Real;
+use crate::system::System;
 
 /// Number of fluid states of one mount.
 pub const HEM_STATES: usize = 7;
@@ -35,6 +35,23 @@ pub const X_D: usize = 6;
 
 /// Names of the fluid states, for error messages.
 pub const HEM_STATE_NAMES: [&str; HEM_STATES] = ["p_b", "p_1", "p_2", "q_b", "q_i", "q_d", "x_d"];
+
+/// Partial derivatives of one mount's equations at a fluid state and upper-end
+/// velocity: of the fluid derivatives, eqs. (1)–(6), with respect to the fluid state
+/// (`ds_ds[row][column]`, indices [`P_B`] … [`X_D`]) and to `ẋ_e` (`ds_dv`), and of
+/// the fluid parts of the forces on the upper end, eq. (9) (`upper`), and on the
+/// base, eq. (7) (`transmitted`). The rubber's are `K_r` and `C_r`.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FluidPartials<R: Real> {
+    /// `∂ṡ/∂s` (row = equation).
+    pub ds_ds: [[R; HEM_STATES]; HEM_STATES],
+    /// `∂ṡ/∂ẋ_e`.
+    pub ds_dv: [R; HEM_STATES],
+    /// `∂F_u/∂s` of eq. (9).
+    pub upper: [R; HEM_STATES],
+    /// `∂F_T/∂s` of eq. (7).
+    pub transmitted: [R; HEM_STATES],
+}
 
 /// How the decoupler is modelled.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -284,15 +301,27 @@ impl<R: Real> HemParams<R> {
 
     /// Equivalent decoupler area `A_d-fnc` of eq. (8) (m²).
     pub fn a_d_fnc(&self, s: &[R; HEM_STATES]) -> R {
+        self.a_d_fnc_and_partials(s).0
+    }
+
+    /// `A_d-fnc` of eq. (8) with `∂A_d-fnc/∂(P_1 − P_2)` (m²/Pa) and `∂A_d-fnc/∂X_d`
+    /// (m).
+    fn a_d_fnc_and_partials(&self, s: &[R; HEM_STATES]) -> (R, R, R) {
         let p = &self.raw;
         match p.decoupler {
-            Decoupler::Locked => R::ZERO,
-            Decoupler::Free => p.a_d,
+            Decoupler::Locked => (R::ZERO, R::ZERO, R::ZERO),
+            Decoupler::Free => (p.a_d, R::ZERO, R::ZERO),
             Decoupler::Nonlinear => {
-                let dp = at(s, P_1) - at(s, P_2);
+                let [_, p_1, p_2, _, _, _, x_d] = *s;
+                let u = (p_1 - p_2) / p.p_0;
+                let au = u.atan();
                 let two_over_pi = R::of(2.0) / R::PI;
-                let arg = (two_over_pi * at(s, X_D) * (dp / p.p_0).atan() - p.x_dmax) / p.x_1;
-                p.a_d / R::PI * (R::PI * R::of(0.5) - arg.atan())
+                let arg = (two_over_pi * x_d * au - p.x_dmax) / p.x_1;
+                let a = p.a_d / R::PI * (R::PI * R::of(0.5) - arg.atan());
+                let da_darg = -(p.a_d / R::PI) / (R::ONE + arg * arg);
+                let darg_ddp = two_over_pi * x_d / (p.p_0 * (R::ONE + u * u)) / p.x_1;
+                let darg_dx = two_over_pi * au / p.x_1;
+                (a, da_darg * darg_ddp, da_darg * darg_dx)
             }
         }
     }
@@ -300,44 +329,135 @@ impl<R: Real> HemParams<R> {
     /// Time derivatives of the fluid state, eqs. (1)–(6), for an upper-end velocity
     /// `xe_dot` (m/s).
     pub fn fluid_derivatives(&self, s: &[R; HEM_STATES], xe_dot: R, ds: &mut [R; HEM_STATES]) {
+        *ds = self.fluid_eval(s, xe_dot, None);
+    }
+
+    /// Time derivatives of the fluid state, eqs. (1)–(6), and their analytic partial
+    /// derivatives ([`FluidPartials`], with those of the forces of eqs. (7) and (9)).
+    pub fn fluid_derivatives_and_partials(
+        &self,
+        s: &[R; HEM_STATES],
+        xe_dot: R,
+        ds: &mut [R; HEM_STATES],
+    ) -> FluidPartials<R> {
+        let mut jp = FluidPartials::default();
+        *ds = self.fluid_eval(s, xe_dot, Some(&mut jp));
+        jp
+    }
+
+    /// Eqs. (1)–(6), each beside its partial derivatives (written into `jp` when
+    /// given; entries not written are zero).
+    fn fluid_eval(
+        &self,
+        s: &[R; HEM_STATES],
+        xe_dot: R,
+        jp: Option<&mut FluidPartials<R>>,
+    ) -> [R; HEM_STATES] {
         let p = &self.raw;
-        let (p_b, p_1, p_2) = (at(s, P_B), at(s, P_1), at(s, P_2));
-        let (q_b, q_i, q_d, x_d) = (at(s, Q_B), at(s, Q_I), at(s, Q_D), at(s, X_D));
+        let two = R::of(2.0);
+        let [p_b, p_1, p_2, q_b, q_i, q_d, x_d] = *s;
         let (q_b, p_b) = if p.bell {
             (q_b, p_b)
         } else {
             (R::ZERO, R::ZERO)
         };
-        // (4) inertia track
+        let moving = p.decoupler != Decoupler::Locked;
+        let q_d = if moving { q_d } else { R::ZERO };
+        // (4) inertia track; ∂(R Q_i)/∂Q_i = R_i + 2 R'_i |Q_i|
         let dq_i = (p_1 - p_2 - (p.r_i + p.r_i_turb * q_i.abs()) * q_i) / p.i_i;
-        // (5) decoupler
-        let (dq_d, dx_d) = match p.decoupler {
-            Decoupler::Locked => (R::ZERO, R::ZERO),
-            Decoupler::Free => ((p_1 - p_2 - p.r_d * q_d) / p.i_d, q_d / p.a_d),
+        let r_qi = p.r_i + two * p.r_i_turb * q_i.abs();
+        // (5) decoupler: R = R_d + R'_d |Q_d| + R_0 e^E, E = min((X_d/X_0)·atan(Q_d/Q_0), cap);
+        // `r_qd`, `r_xd`: ∂(R·Q_d)/∂Q_d and ∂(R·Q_d)/∂X_d.
+        let (dq_d, dx_d, r_qd, r_xd) = match p.decoupler {
+            Decoupler::Locked => (R::ZERO, R::ZERO, R::ZERO, R::ZERO),
+            Decoupler::Free => (
+                (p_1 - p_2 - p.r_d * q_d) / p.i_d,
+                q_d / p.a_d,
+                p.r_d,
+                R::ZERO,
+            ),
             Decoupler::Nonlinear => {
-                let r = p.r_d + p.r_d_turb * q_d.abs() + self.end_stop_resistance(x_d, q_d);
-                ((p_1 - p_2 - r * q_d) / p.i_d, q_d / p.a_d)
+                let u = q_d / p.q_0;
+                let a = u.atan();
+                let xr = x_d / p.x_0;
+                let e_raw = xr * a;
+                let cap = R::of(END_STOP_EXPONENT_CAP);
+                let r_end = p.r_0 * R::min_of(e_raw, cap).exp();
+                let r = p.r_d + p.r_d_turb * q_d.abs() + r_end;
+                let (de_dq, de_dx) = if e_raw < cap {
+                    (xr / (p.q_0 * (R::ONE + u * u)), a / p.x_0)
+                } else {
+                    (R::ZERO, R::ZERO)
+                };
+                (
+                    (p_1 - p_2 - r * q_d) / p.i_d,
+                    q_d / p.a_d,
+                    p.r_d + two * p.r_d_turb * q_d.abs() + r_end * (R::ONE + q_d * de_dq),
+                    q_d * r_end * de_dx,
+                )
             }
         };
-        let q_d = if p.decoupler == Decoupler::Locked {
-            R::ZERO
-        } else {
-            q_d
-        };
-        // (6) bell passage, relative flow through the gap Q_b + A_b ẋ_e
-        let (dp_b, dq_b) = if p.bell {
+        // (6) bell passage, relative flow through the gap Q_b + A_b ẋ_e; (1) bell chamber
+        let a_u = self.upper_pumping_area();
+        let a_bp = self.bell_pumping_area();
+        let (dp_b, dq_b, r_qb) = if p.bell {
             let q_rel = q_b + p.a_b * xe_dot;
             let dq_b = (p_1 - p_b - (p.r_b + p.r_b_turb * q_rel.abs()) * q_rel) / p.i_b;
-            // (1) bell chamber
-            let dp_b = (q_b + self.bell_pumping_area() * xe_dot) / p.c_b;
-            (dp_b, dq_b)
+            let dp_b = (q_b + a_bp * xe_dot) / p.c_b;
+            (dp_b, dq_b, p.r_b + two * p.r_b_turb * q_rel.abs())
         } else {
-            (R::ZERO, R::ZERO)
+            (R::ZERO, R::ZERO, R::ZERO)
         };
         // (2) upper chamber, (3) lower chamber
-        let dp_1 = (self.upper_pumping_area() * xe_dot - q_b - q_i - q_d) / p.c_1;
+        let dp_1 = (a_u * xe_dot - q_b - q_i - q_d) / p.c_1;
         let dp_2 = (q_i + q_d) / p.c_2;
-        *ds = [dp_b, dp_1, dp_2, dq_b, dq_i, dq_d, dx_d];
+        if let Some(j) = jp {
+            let one = R::ONE;
+            let d = &mut j.ds_ds;
+            // rows [P_B, P_1, P_2, Q_B, Q_I, Q_D, X_D], columns likewise
+            if p.bell {
+                d[P_B][Q_B] = one / p.c_b;
+                j.ds_dv[P_B] = a_bp / p.c_b;
+                d[P_1][Q_B] = -one / p.c_1;
+                d[Q_B][P_B] = -one / p.i_b;
+                d[Q_B][P_1] = one / p.i_b;
+                d[Q_B][Q_B] = -r_qb / p.i_b;
+                j.ds_dv[Q_B] = -r_qb * p.a_b / p.i_b;
+            }
+            d[P_1][Q_I] = -one / p.c_1;
+            j.ds_dv[P_1] = a_u / p.c_1;
+            d[P_2][Q_I] = one / p.c_2;
+            d[Q_I][P_1] = one / p.i_i;
+            d[Q_I][P_2] = -one / p.i_i;
+            d[Q_I][Q_I] = -r_qi / p.i_i;
+            if moving {
+                d[P_1][Q_D] = -one / p.c_1;
+                d[P_2][Q_D] = one / p.c_2;
+                d[Q_D][P_1] = one / p.i_d;
+                d[Q_D][P_2] = -one / p.i_d;
+                d[Q_D][Q_D] = -r_qd / p.i_d;
+                d[Q_D][X_D] = -r_xd / p.i_d;
+                d[X_D][Q_D] = one / p.a_d;
+            }
+            // (9) F_u = A_u P_1 + A_bp P_b
+            j.upper[P_1] = a_u;
+            if p.bell {
+                j.upper[P_B] = a_bp;
+            }
+            // (7) F_T = (A_m − A_d-fnc)(P_1 − P_2) + A_m P_2 + A_d R_d(Q_d) Q_d − (A_m − A_p) P_b
+            let (a_fnc, da_ddp, da_dx) = self.a_d_fnc_and_partials(s);
+            let dp = p_1 - p_2;
+            j.transmitted[P_1] = p.a_m - a_fnc - dp * da_ddp;
+            j.transmitted[P_2] = a_fnc + dp * da_ddp;
+            j.transmitted[X_D] = -dp * da_dx;
+            if moving {
+                j.transmitted[Q_D] = p.a_d * (p.r_d + two * p.r_d_turb * q_d.abs());
+            }
+            if p.bell {
+                j.transmitted[P_B] = -(p.a_m - p.a_p);
+            }
+        }
+        [dp_b, dp_1, dp_2, dq_b, dq_i, dq_d, dx_d]
     }
 
     /// Rubber force `C_r ẋ_e + K_r x_e` (N), common to eqs. (7) and (9).
@@ -349,8 +469,8 @@ impl<R: Real> HemParams<R> {
     /// terms (N).
     pub fn fluid_transmitted_force(&self, s: &[R; HEM_STATES]) -> R {
         let p = &self.raw;
-        let (p_1, p_2, q_d) = (at(s, P_1), at(s, P_2), at(s, Q_D));
-        let p_b = if p.bell { at(s, P_B) } else { R::ZERO };
+        let [p_b, p_1, p_2, _, _, q_d, _] = *s;
+        let p_b = if p.bell { p_b } else { R::ZERO };
         let q_d = if p.decoupler == Decoupler::Locked {
             R::ZERO
         } else {
@@ -369,8 +489,9 @@ impl<R: Real> HemParams<R> {
 
     /// Fluid part of the force on the upper end, eq. (9) without the rubber terms (N).
     pub fn fluid_upper_force(&self, s: &[R; HEM_STATES]) -> R {
-        let p_b = if self.raw.bell { at(s, P_B) } else { R::ZERO };
-        self.upper_pumping_area() * at(s, P_1) + self.bell_pumping_area() * p_b
+        let [p_b, p_1, ..] = *s;
+        let p_b = if self.raw.bell { p_b } else { R::ZERO };
+        self.upper_pumping_area() * p_1 + self.bell_pumping_area() * p_b
     }
 
     /// Force with which the mount resists the motion of its upper end, eq. (9) (N).
@@ -399,12 +520,12 @@ impl<R: Real> HemParams<R> {
     /// `[K_r, C_1, I_i, R_i, C_b]` (each validated to lie in `[0.5, 2]`).
     pub fn with_design(&self, ratios: &DesignRatios<R>) -> Result<Self, ParamError> {
         let mut raw = self.raw;
-        let r = ratios.values();
-        raw.k_r *= at(&r, 0);
-        raw.c_1 *= at(&r, 1);
-        raw.i_i *= at(&r, 2);
-        raw.r_i *= at(&r, 3);
-        raw.c_b *= at(&r, 4);
+        let [k_r, c_1, i_i, r_i, c_b] = ratios.values();
+        raw.k_r *= k_r;
+        raw.c_1 *= c_1;
+        raw.i_i *= i_i;
+        raw.r_i *= r_i;
+        raw.c_b *= c_b;
         HemParams::new(raw)
     }
 }
@@ -456,11 +577,8 @@ pub struct Shaker<R: Real> {
 impl<R: Real> Shaker<R> {
     /// Imposed displacement and velocity at time `t`.
     pub fn input(&self, t: R) -> (R, R) {
-        let wt = self.omega * t;
-        (
-            self.amplitude * wt.sin(),
-            self.amplitude * self.omega * wt.cos(),
-        )
+        let (s, c) = (self.omega * t).sin_cos();
+        (self.amplitude * s, self.amplitude * self.omega * c)
     }
     /// Force transmitted to the fixed base at `(t, s)` (N).
     pub fn transmitted_force(&self, t: R, s: &[R; HEM_STATES]) -> R {
@@ -469,9 +587,29 @@ impl<R: Real> Shaker<R> {
     }
 }
 
-impl<R: Real> crate::ode::System<R, HEM_STATES> for Shaker<R> {
+impl<R: Real> System<R, HEM_STATES> for Shaker<R> {
     fn rhs(&self, t: R, y: &[R; HEM_STATES], dydt: &mut [R; HEM_STATES]) {
         let (_, v) = self.input(t);
         self.hem.fluid_derivatives(y, v, dydt);
+    }
+
+    fn jacobian(
+        &self,
+        t: R,
+        y: &[R; HEM_STATES],
+        jac: &mut [[R; HEM_STATES]; HEM_STATES],
+        dfdt: &mut [R; HEM_STATES],
+    ) -> bool {
+        let (_, v) = self.input(t);
+        let mut ds = [R::ZERO; HEM_STATES];
+        let jp = self.hem.fluid_derivatives_and_partials(y, v, &mut ds);
+        *jac = jp.ds_ds;
+        // ∂ṡ/∂t = ∂ṡ/∂ẋ_e · ẍ_e, ẍ_e = −X ω² sin ωt
+        let (s, _) = (self.omega * t).sin_cos();
+        let acc = -self.amplitude * self.omega * self.omega * s;
+        for (o, &g) in dfdt.iter_mut().zip(jp.ds_dv.iter()) {
+            *o = g * acc;
+        }
+        true
     }
 }

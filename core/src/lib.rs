@@ -27,7 +27,6 @@
 #![warn(missing_docs)]
 
 pub mod dts;
-pub mod ecu;
 pub mod error;
 pub mod excitation;
 pub mod hem;
@@ -36,6 +35,7 @@ pub mod objective;
 pub mod ode;
 pub mod real;
 pub mod single;
+pub mod system;
 pub mod testfns;
 
 pub use error::{OdeError, ParamError};

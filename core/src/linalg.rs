@@ -7,6 +7,7 @@
 
 use crate::real::Real;
 
+/// Element `i` of `a`, or the default value out of range (still used by `dts`).
 #[inline(always)]
 pub(crate) fn at<R: Copy + Default, const N: usize>(a: &[R; N], i: usize) -> R {
     a.get(i).copied().unwrap_or_default()
@@ -20,7 +21,9 @@ pub fn lu_factor<R: Real, const N: usize>(a: &mut [[R; N]; N], piv: &mut [usize;
         let mut p = k;
         let mut best = R::ZERO;
         for (i, row) in a.iter().enumerate().skip(k) {
-            let v = at(row, k).abs();
+            let Some(v) = row.get(k).map(|x| x.abs()) else {
+                return false;
+            };
             if v > best {
                 best = v;
                 p = i;
@@ -37,7 +40,9 @@ pub fn lu_factor<R: Real, const N: usize>(a: &mut [[R; N]; N], piv: &mut [usize;
         let Some(pivot_row) = top.last() else {
             return false;
         };
-        let pivot = at(pivot_row, k);
+        let Some(&pivot) = pivot_row.get(k) else {
+            return false;
+        };
         for row in bottom.iter_mut() {
             let Some(lead) = row.get_mut(k) else {
                 return false;
@@ -80,7 +85,9 @@ pub fn lu_solve<R: Real, const N: usize>(lu: &[[R; N]; N], piv: &[usize; N], b: 
             for (u, x) in row.iter().skip(i + 1).zip(tail.iter()) {
                 s += *u * *x;
             }
-            *bi = (*bi - s) / at(row, i);
+            if let Some(&d) = row.get(i) {
+                *bi = (*bi - s) / d;
+            }
         }
     }
 }

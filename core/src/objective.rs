@@ -13,8 +13,9 @@
 //! one loop.
 
 use crate::error::{OdeError, ParamError};
-use crate::ode::{Integrator, System};
+use crate::ode::Integrator;
 use crate::real::Real;
+pub use crate::system::Model;
 
 /// A second-order low-pass section (transposed direct form II).
 #[derive(Debug, Clone, Copy)]
@@ -77,14 +78,10 @@ fn tan_series<R: Real>(x: R) -> R {
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Window<R: Real> {
-    /// Sample rate of the output signal (Hz).
-    pub sample_rate_hz: R,
-    /// Low-pass cut-off (Hz); the band of the objective is 0 … cutoff.
-    pub cutoff_hz: R,
-    /// Start of the averaging window (s).
-    pub t_start: R,
-    /// End of the simulation and of the averaging window (s).
-    pub t_end: R,
+    sample_rate_hz: R,
+    cutoff_hz: R,
+    t_start: R,
+    t_end: R,
 }
 
 impl<R: Real> Window<R> {
@@ -115,6 +112,23 @@ impl<R: Real> Window<R> {
             t_end,
         })
     }
+    /// Sample rate of the output signal (Hz).
+    pub fn sample_rate_hz(&self) -> R {
+        self.sample_rate_hz
+    }
+    /// Low-pass cut-off (Hz); the band of the objective is 0 … cutoff.
+    pub fn cutoff_hz(&self) -> R {
+        self.cutoff_hz
+    }
+    /// Start of the averaging window (s).
+    pub fn t_start(&self) -> R {
+        self.t_start
+    }
+    /// End of the simulation and of the averaging window (s).
+    pub fn t_end(&self) -> R {
+        self.t_end
+    }
+
     /// Number of sample intervals from 0 to `t_end`.
     pub fn n_samples(&self) -> u64 {
         let n = (self.t_end * self.sample_rate_hz).to_f64();
@@ -175,16 +189,6 @@ impl<R: Real> BandLimitedMeanSquare<R> {
     }
 }
 
-/// A simulated system with an initial state and a scalar output signal.
-pub trait Model<R: Real, const N: usize>: System<R, N> {
-    /// The state at `t = 0`.
-    fn initial_state(&self) -> [R; N] {
-        [R::ZERO; N]
-    }
-    /// The output signal (the objective's signal) at `(t, y)`.
-    fn output(&self, t: R, y: &[R; N]) -> R;
-}
-
 /// Integrate `model` from `t = 0` to `window.t_end`, calling `on_sample(t, y)` at
 /// every sample time (including `t = 0`).
 pub fn simulate_sampled<R, M, I, F, const N: usize>(
@@ -196,7 +200,7 @@ pub fn simulate_sampled<R, M, I, F, const N: usize>(
 where
     R: Real,
     M: Model<R, N>,
-    I: Integrator<R, N>,
+    I: Integrator<R, N, M>,
     F: FnMut(R, &[R; N]),
 {
     let mut y = model.initial_state();
@@ -221,7 +225,7 @@ pub fn band_limited_mean_square<R, M, I, const N: usize>(
 where
     R: Real,
     M: Model<R, N>,
-    I: Integrator<R, N>,
+    I: Integrator<R, N, M>,
 {
     let mut acc = BandLimitedMeanSquare::new(window);
     simulate_sampled(model, integrator, window, |t, y| {

@@ -66,6 +66,12 @@ pub trait Real:
     fn sin(self) -> Self;
     /// Cosine.
     fn cos(self) -> Self;
+    /// Sine and cosine of one angle. For `f32` a single-precision reduction and
+    /// polynomials ([`sin_cos_f32`]); `libm`'s `sinf` reduces through `f64` at every
+    /// call, which costs ~2,000 instructions on a Cortex-M4F.
+    fn sin_cos(self) -> (Self, Self) {
+        (self.sin(), self.cos())
+    }
     /// `self^p`.
     fn powf(self, p: Self) -> Self;
     /// Largest integer not above `self`.
@@ -189,6 +195,9 @@ impl Real for f32 {
     fn cos(self) -> Self {
         libm::cosf(self)
     }
+    fn sin_cos(self) -> (Self, Self) {
+        sin_cos_f32(self)
+    }
     fn powf(self, p: Self) -> Self {
         libm::powf(self, p)
     }
@@ -238,6 +247,9 @@ impl Real for f32 {
     fn cos(self) -> Self {
         micromath::F32Ext::cos(self)
     }
+    fn sin_cos(self) -> (Self, Self) {
+        sin_cos_f32(self)
+    }
     fn powf(self, p: Self) -> Self {
         // Step-size control only: keep it exact.
         libm::powf(self, p)
@@ -248,6 +260,65 @@ impl Real for f32 {
     fn is_finite(self) -> bool {
         f32::is_finite(self)
     }
+}
+
+/// Largest |x| (rad) of the all-single-precision path of [`sin_cos_f32`]; beyond it
+/// the reduction runs in `f64`.
+pub const SIN_COS_F32_LIMIT: f32 = 8192.0;
+
+/// `(sin x, cos x)` in single precision: reduction by π/4 with a three-part
+/// constant (Cody & Waite) and the minimax polynomials of Cephes' `sinf`/`cosf`, in
+/// single precision up to |x| < [`SIN_COS_F32_LIMIT`] (error below 2e-7 absolute,
+/// measured in the tests), with the reduction in `f64` beyond (rare, and
+/// software-emulated on the M4F).
+pub fn sin_cos_f32(x: f32) -> (f32, f32) {
+    const FOUR_OVER_PI: f32 = 1.273_239_5;
+    // π/4 = DP1 + DP2 + DP3, DP1 and DP2 short enough that y·DP1 and y·DP2 are exact.
+    const DP1: f32 = 0.785_156_25;
+    const DP2: f32 = 2.418_756_5e-4;
+    const DP3: f32 = 3.774_895e-8;
+    let ax = f32::from_bits(x.to_bits() & 0x7fff_ffff);
+    let (j, z) = if ax < SIN_COS_F32_LIMIT {
+        let mut j = (ax * FOUR_OVER_PI) as u32;
+        j += j & 1;
+        let y = j as f32;
+        (j, ((ax - y * DP1) - y * DP2) - y * DP3)
+    } else {
+        reduce_f64(ax)
+    };
+    let zz = z * z;
+    let sp = ((-1.951_529_6e-4 * zz + 8.332_161e-3) * zz - 1.666_665_5e-1) * zz * z + z;
+    let cp =
+        ((2.443_315_7e-5 * zz - 1.388_731_6e-3) * zz + 4.166_664_6e-2) * zz * zz - 0.5 * zz + 1.0;
+    let (s, c) = match j & 7 {
+        0 => (sp, cp),
+        2 => (cp, -sp),
+        4 => (-sp, -cp),
+        _ => (-cp, sp),
+    };
+    (if x < 0.0 { -s } else { s }, c)
+}
+
+/// Octant (even) and remainder of `ax ≥ 0` by π/4, in `f64`. Beyond 2^40 rad,
+/// where neighbouring `f32` values lie more than 2^16 rad apart, the value is first
+/// taken modulo 2π.
+#[inline(never)]
+fn reduce_f64(ax: f32) -> (u32, f32) {
+    const PI_4_HI: f64 = core::f64::consts::FRAC_PI_4;
+    const PI_4_LO: f64 = 3.061_616_997_868_383e-17;
+    const TAU: f64 = core::f64::consts::TAU;
+    let mut a = f64::from(ax);
+    if a >= 1.099_511_627_776e12 {
+        a -= libm::floor(a / TAU) * TAU;
+    }
+    if !a.is_finite() {
+        return (0, f32::NAN);
+    }
+    let mut n = (a / PI_4_HI) as u64;
+    n += n & 1;
+    let j = n as f64;
+    let z = (a - j * PI_4_HI) - j * PI_4_LO;
+    ((n & 7) as u32, z as f32)
 }
 
 #[cfg(test)]
@@ -331,5 +402,33 @@ mod tests {
         assert_eq!(f64::clamp_to(-3.0, 0.0, 2.0), 0.0);
         assert_eq!((-2.5f64).signum0(), -1.0);
         assert_eq!(0.0f64.signum0(), 0.0);
+    }
+
+    #[test]
+    fn sin_cos_f32_stays_within_2e_7_of_the_exact_values_up_to_8192_rad() {
+        let mut worst = 0.0f64;
+        let n = 400_000;
+        for k in 0..n {
+            let x = -8191.0 + 16382.0 * f64::from(k) / f64::from(n);
+            let xf = x as f32;
+            let (s, c) = super::sin_cos_f32(xf);
+            let xe = f64::from(xf);
+            worst = worst
+                .max((f64::from(s) - libm::sin(xe)).abs())
+                .max((f64::from(c) - libm::cos(xe)).abs());
+        }
+        assert!(worst < 2e-7, "worst error {worst:e}");
+        for x in [8192.0f32, 1.0e4, -3.3e4, 1.0e6, 3.0e7, 1.0e13, 3.0e38] {
+            let (s, c) = Real::sin_cos(x);
+            let (se, ce) = (libm::sin(f64::from(x)), libm::cos(f64::from(x)));
+            assert!(
+                (f64::from(s) - se).abs() < 1e-6 && (f64::from(c) - ce).abs() < 1e-6 || x > 1e12,
+                "{x}: {s} {c} vs {se} {ce}"
+            );
+            assert!(s.abs() <= 1.0 && c.abs() <= 1.0);
+        }
+        assert!(Real::sin_cos(f32::NAN).0.is_nan());
+        let (s, c) = Real::sin_cos(0.7f64);
+        assert_eq!((s, c), (libm::sin(0.7), libm::cos(0.7)));
     }
 }

@@ -71,9 +71,10 @@ fn bell_plate_off_reduces_to_the_classical_mount() {
         omega: w,
     };
     let classical = Classical { p: r, amp, w };
-    let tol7 = Tolerances::new(1e-10, hem.fluid_atol(amp, 1e-10), 1e-15, 1e-4);
+    let tol7 = Tolerances::new(1e-10, hem.fluid_atol(amp, 1e-10), 1e-15, 1e-4).unwrap();
     let a = hem.fluid_atol(amp, 1e-10);
-    let tol5 = Tolerances::new(1e-10, [a[P_1], a[P_2], a[Q_I], a[Q_D], a[X_D]], 1e-15, 1e-4);
+    let tol5 =
+        Tolerances::new(1e-10, [a[P_1], a[P_2], a[Q_I], a[Q_D], a[X_D]], 1e-15, 1e-4).unwrap();
     let mut i7 = Dopri5::new(tol7);
     let mut i5 = Dopri5::new(tol5);
     let (mut y7, mut y5) = ([0.0; HEM_STATES], [0.0; 5]);
@@ -107,12 +108,8 @@ fn the_bell_plate_changes_the_high_frequency_force() {
             amplitude: 0.05e-3,
             omega: 2.0 * std::f64::consts::PI * 200.0,
         };
-        let mut i = Dopri5::new(Tolerances::new(
-            1e-8,
-            hem.fluid_atol(5e-5, 1e-8),
-            1e-15,
-            1e-4,
-        ));
+        let mut i =
+            Dopri5::new(Tolerances::new(1e-8, hem.fluid_atol(5e-5, 1e-8), 1e-15, 1e-4).unwrap());
         let mut y = [0.0; HEM_STATES];
         let mut t = 0.0;
         let mut peak: f64 = 0.0;
@@ -178,12 +175,10 @@ fn the_end_stop_holds_the_decoupler_near_its_travel_at_low_frequency() {
         amplitude: 2e-3,
         omega: 2.0 * std::f64::consts::PI * 2.0,
     };
-    let mut i = hemopt_core::ode::Rosenbrock23::adaptive(Tolerances::new(
-        1e-6,
-        hem.fluid_atol(2e-3, 1e-7),
-        1e-15,
-        1e-3,
-    ));
+    let mut i = hemopt_core::ode::Rosenbrock::adaptive(
+        hemopt_core::ode::RosenbrockMethod::Ros23,
+        Tolerances::new(1e-6, hem.fluid_atol(2e-3, 1e-7), 1e-15, 1e-3).unwrap(),
+    );
     let mut y = [0.0; HEM_STATES];
     let mut t = 0.0;
     let mut xd_peak: f64 = 0.0;

@@ -1,0 +1,473 @@
+//! The Rosenbrock engine: one implementation for every [`RosenbrockMethod`], every
+//! [`LinearSolve`], error-controlled or at a fixed step.
+//!
+//! A step from `(t, y)` with step `h` evaluates the Jacobian once (through the
+//! solver), factors `W = I − hγJ` once (again only when a rejection changes `h`),
+//! and solves once per stage, in the transformed form of `tableau.rs`; the stage
+//! vectors `u_i` come from `W u_i = hγ·(right-hand side)`.
+//!
+//! - Error-controlled ([`StepMode::Adaptive`]): steps chosen by `control.rs`. With
+//!   dense output (the default for methods that have it) the integrator steps
+//!   freely and [`Integrator::advance`] returns the interpolant at the target time:
+//!   sampling a signal at 2 kHz does not cap the step. The integrator then owns the
+//!   trajectory: it continues from its own last step as long as the caller hands
+//!   back the `(t, y)` it returned, and restarts from the caller's values otherwise.
+//! - Fixed step ([`StepMode::Fixed`]): the fewest equal steps not longer than `h`
+//!   per `advance`, without the stages that serve only the error estimate — the
+//!   linearly implicit W-method an ECU runs (order 2 for `Ros23` with any `W`).
+
+use super::control::{StepControl, Tolerances, Verdict};
+use super::linsolve::{DenseLu, LinearSolve};
+use super::tableau::{RosenbrockMethod, Tableau, MAX_STAGES};
+use super::{check_span, first_non_finite, fixed_substeps, is_positive, Integrator, Stats, Work};
+use crate::error::OdeError;
+use crate::real::Real;
+use crate::system::System;
+
+/// How a Rosenbrock method chooses its steps.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StepMode<R: Real, const N: usize> {
+    /// Error-controlled steps.
+    Adaptive(Tolerances<R, N>),
+    /// A fixed step (s), no error estimate.
+    Fixed(R),
+}
+
+/// The last accepted step, for dense output.
+#[derive(Debug, Clone, Copy)]
+struct LastStep<R: Real, const N: usize> {
+    t0: R,
+    h: R,
+    y0: [R; N],
+    /// `Σ d2_i u_i` and `Σ d3_i u_i`.
+    w2: [R; N],
+    w3: [R; N],
+}
+
+/// A Rosenbrock method over `N` states with the linear solver `L`.
+#[derive(Debug, Clone, Copy)]
+pub struct Rosenbrock<R: Real, const N: usize, L = DenseLu<R, N>> {
+    tab: Tableau<R>,
+    method: RosenbrockMethod,
+    mode: StepMode<R, N>,
+    solver: L,
+    ctl: StepControl<R>,
+    dense: bool,
+    /// Where the integrator's own trajectory stands, and `f` there when known.
+    t: R,
+    y: [R; N],
+    f0: Option<[R; N]>,
+    last: Option<LastStep<R, N>>,
+    /// What the last `advance` handed out (`None`: nothing yet, or reset).
+    out: Option<(R, [R; N])>,
+    stats: Stats,
+}
+
+/// The outcome of the stages of one trial step.
+struct Trial<R: Real, const N: usize> {
+    y1: [R; N],
+    /// Error norm (adaptive only).
+    en: R,
+    /// `f(t + h, y₁)` when the method's last stage computed it.
+    f1: Option<[R; N]>,
+}
+
+impl<R: Real, const N: usize> Rosenbrock<R, N, DenseLu<R, N>> {
+    /// `method` with error control and a dense LU of the system's analytic Jacobian.
+    pub fn adaptive(method: RosenbrockMethod, tol: Tolerances<R, N>) -> Self {
+        Self::new(method, StepMode::Adaptive(tol), DenseLu::default())
+    }
+    /// `method` at a fixed step `h` (s) with a dense LU.
+    pub fn fixed(method: RosenbrockMethod, h: R) -> Self {
+        Self::new(method, StepMode::Fixed(h), DenseLu::default())
+    }
+}
+
+impl<R: Real, const N: usize, L> Rosenbrock<R, N, L> {
+    /// `method` in `mode`, solving through `solver`. Dense output is on for
+    /// error-controlled methods that have an interpolant.
+    pub fn new(method: RosenbrockMethod, mode: StepMode<R, N>, solver: L) -> Self {
+        let tab = Tableau::of(method);
+        Rosenbrock {
+            tab,
+            method,
+            mode,
+            solver,
+            ctl: StepControl::new(tab.q),
+            dense: matches!(mode, StepMode::Adaptive(_)),
+            t: R::ZERO,
+            y: [R::ZERO; N],
+            f0: None,
+            last: None,
+            out: None,
+            stats: Stats::default(),
+        }
+    }
+
+    /// The same integrator with dense output on or off (off: every step is cut to
+    /// land on the target times). Fixed steps never use it.
+    pub fn with_dense_output(mut self, on: bool) -> Self {
+        self.dense = on && matches!(self.mode, StepMode::Adaptive(_));
+        self
+    }
+
+    /// The method.
+    pub fn method(&self) -> RosenbrockMethod {
+        self.method
+    }
+
+    /// The step mode.
+    pub fn mode(&self) -> &StepMode<R, N> {
+        &self.mode
+    }
+
+    /// The interpolant of the last step at `t` (within it).
+    fn interpolate(&self, last: &LastStep<R, N>, t: R) -> [R; N] {
+        let s = (t - last.t0) / last.h;
+        let s1 = R::ONE - s;
+        let mut out = [R::ZERO; N];
+        for ((((o, &y0), &y1), &w2), &w3) in out
+            .iter_mut()
+            .zip(last.y0.iter())
+            .zip(self.y.iter())
+            .zip(last.w2.iter())
+            .zip(last.w3.iter())
+        {
+            *o = s1 * y0 + s * y1 + s * s1 * (w2 + s * w3);
+        }
+        out
+    }
+}
+
+/// The stages of one trial step of length `h` from `(t0, y0)`, with `f0 = f(t0, y0)`,
+/// `dfdt` and the factorization of `W = I − hγJ` current in `solver`.
+#[allow(clippy::too_many_arguments)] // the pieces of one step, borrowed apart
+fn run_stages<R, S, L, const N: usize>(
+    tab: &Tableau<R>,
+    tol: Option<&Tolerances<R, N>>,
+    t0: R,
+    y0: &[R; N],
+    sys: &S,
+    solver: &L,
+    f0: &[R; N],
+    dfdt: &[R; N],
+    h: R,
+    u: &mut [[R; N]; MAX_STAGES],
+    stats: &mut Stats,
+) -> Trial<R, N>
+where
+    R: Real,
+    S: System<R, N>,
+    L: LinearSolve<R, N, S>,
+{
+    let n_stages = if tol.is_some() {
+        tab.stages
+    } else {
+        tab.main_stages
+    };
+    let hg = h * tab.gamma;
+    let inv_h = R::ONE / h;
+    let mut yi;
+    let mut fi = [R::ZERO; N];
+    let mut f_last = None;
+    let rows = u
+        .iter_mut()
+        .zip(tab.a.iter().zip(tab.c.iter()))
+        .zip(tab.alpha.iter().zip(tab.gamma_i.iter()));
+    // The stage vectors done so far, for the sums over j < i (copies of `u_j`).
+    let mut done = [[R::ZERO; N]; MAX_STAGES];
+    for (i, ((ui, (a, c)), (&alpha, &gi))) in rows.enumerate().take(n_stages) {
+        let f = if i == 0 {
+            f0
+        } else {
+            yi = *y0;
+            for (uj, &aij) in done.iter().zip(a.iter()).take(i) {
+                if aij != R::ZERO {
+                    for (o, &v) in yi.iter_mut().zip(uj.iter()) {
+                        *o += aij * v;
+                    }
+                }
+            }
+            sys.rhs(t0 + alpha * h, &yi, &mut fi);
+            stats.rhs_evals += 1;
+            &fi
+        };
+        for ((o, &fk), &tk) in ui.iter_mut().zip(f.iter()).zip(dfdt.iter()) {
+            *o = fk + gi * h * tk;
+        }
+        for (uj, &cij) in done.iter().zip(c.iter()).take(i) {
+            if cij != R::ZERO {
+                let w = cij * inv_h;
+                for (o, &v) in ui.iter_mut().zip(uj.iter()) {
+                    *o += w * v;
+                }
+            }
+        }
+        for o in ui.iter_mut() {
+            *o *= hg;
+        }
+        solver.solve(sys, ui);
+        if let Some(slot) = done.get_mut(i) {
+            *slot = *ui;
+        }
+        if tab.fsal && i + 1 == tab.stages {
+            f_last = Some(fi);
+        }
+    }
+    let mut y1 = *y0;
+    let mut err = [R::ZERO; N];
+    for ((ui, &m), &e) in u.iter().zip(tab.m.iter()).zip(tab.e.iter()).take(n_stages) {
+        for ((o, eo), &v) in y1.iter_mut().zip(err.iter_mut()).zip(ui.iter()) {
+            *o += m * v;
+            *eo += e * v;
+        }
+    }
+    let en = match tol {
+        Some(tol) => tol.err_norm(&err, y0, &y1),
+        None => R::ZERO,
+    };
+    Trial { y1, en, f1: f_last }
+}
+
+impl<R: Real, const N: usize, L> Rosenbrock<R, N, L> {
+    /// Factor `W` for step `h` at `t0`.
+    fn factor<S: System<R, N>>(&mut self, sys: &S, t0: R, h: R) -> Result<(), OdeError>
+    where
+        L: LinearSolve<R, N, S>,
+    {
+        self.stats.lu_decompositions += 1;
+        if self.solver.factor(sys, h * self.tab.gamma) {
+            Ok(())
+        } else {
+            Err(OdeError::SingularMatrix { t: t0.to_f64() })
+        }
+    }
+
+    /// Take the trial as the new point of the trajectory.
+    fn accept(
+        &mut self,
+        trial: Trial<R, N>,
+        h: R,
+        u: &[[R; N]; MAX_STAGES],
+        landed_on: Option<R>,
+    ) -> Result<R, OdeError> {
+        let t0 = self.t;
+        let t1 = landed_on.unwrap_or(t0 + h);
+        if let Some(index) = first_non_finite(&trial.y1) {
+            self.f0 = None;
+            self.last = None;
+            return Err(OdeError::NonFinite {
+                t: t1.to_f64(),
+                index,
+            });
+        }
+        if self.dense {
+            let mut w2 = [R::ZERO; N];
+            let mut w3 = [R::ZERO; N];
+            for ((ui, &d2), &d3) in u.iter().zip(self.tab.d2.iter()).zip(self.tab.d3.iter()) {
+                for ((a, b), &v) in w2.iter_mut().zip(w3.iter_mut()).zip(ui.iter()) {
+                    *a += d2 * v;
+                    *b += d3 * v;
+                }
+            }
+            self.last = Some(LastStep {
+                t0,
+                h,
+                y0: self.y,
+                w2,
+                w3,
+            });
+        }
+        self.y = trial.y1;
+        self.t = t1;
+        self.f0 = trial.f1;
+        self.stats.steps += 1;
+        Ok(h)
+    }
+
+    /// One step from the integrator's `(t, y)`: a fixed step of `h_fixed`, or
+    /// error-controlled trials (cut to land on `t_end` without dense output) until
+    /// one is accepted.
+    fn step<S: System<R, N>>(
+        &mut self,
+        sys: &S,
+        t_end: R,
+        h_fixed: R,
+        attempts: &mut u64,
+    ) -> Result<(), OdeError>
+    where
+        L: LinearSolve<R, N, S>,
+    {
+        let t0 = self.t;
+        let mut dfdt = [R::ZERO; N];
+        let f0 = match self.f0 {
+            Some(f) => {
+                self.solver.jacobian(sys, t0, &self.y, &mut dfdt)?;
+                f
+            }
+            None => {
+                let mut f = [R::ZERO; N];
+                self.solver
+                    .rhs_and_jacobian(sys, t0, &self.y, &mut f, &mut dfdt)?;
+                self.stats.rhs_evals += 1;
+                f
+            }
+        };
+        self.stats.jacobians += 1;
+        let mut u = [[R::ZERO; N]; MAX_STAGES];
+        let tol = match self.mode {
+            StepMode::Adaptive(tol) => tol,
+            StepMode::Fixed(_) => {
+                self.factor(sys, t0, h_fixed)?;
+                let trial = run_stages(
+                    &self.tab,
+                    None,
+                    t0,
+                    &self.y,
+                    sys,
+                    &self.solver,
+                    &f0,
+                    &dfdt,
+                    h_fixed,
+                    &mut u,
+                    &mut self.stats,
+                );
+                self.accept(trial, h_fixed, &u, None)?;
+                return Ok(());
+            }
+        };
+        if self.ctl.h <= R::ZERO {
+            self.ctl.h = tol.initial_step(&self.y, &f0, R::max_of(t_end - t0, tol.h_min()));
+        }
+        let mut factored: Option<R> = None;
+        loop {
+            *attempts += 1;
+            if *attempts > tol.max_steps() {
+                self.f0 = Some(f0);
+                return Err(OdeError::StepBudgetExhausted {
+                    t: t0.to_f64(),
+                    steps: *attempts - 1,
+                });
+            }
+            let (h, landed) = if self.dense {
+                (self.ctl.h, false)
+            } else {
+                self.ctl.next_trial(t0, t_end)
+            };
+            if factored != Some(h) {
+                self.factor(sys, t0, h)?;
+                factored = Some(h);
+            }
+            let trial = run_stages(
+                &self.tab,
+                Some(&tol),
+                t0,
+                &self.y,
+                sys,
+                &self.solver,
+                &f0,
+                &dfdt,
+                h,
+                &mut u,
+                &mut self.stats,
+            );
+            match self.ctl.judge(&tol, h, trial.en, landed) {
+                Verdict::Accept => {
+                    let end = if landed { Some(t_end) } else { None };
+                    self.accept(trial, h, &u, end)?;
+                    return Ok(());
+                }
+                Verdict::Reject => self.stats.rejected += 1,
+                v => {
+                    self.stats.rejected += 1;
+                    self.f0 = Some(f0);
+                    return Err(StepControl::failure(v, t0, h, &trial.y1));
+                }
+            }
+        }
+    }
+}
+
+impl<R, const N: usize, L> Rosenbrock<R, N, L>
+where
+    R: Real,
+{
+    /// [`Integrator::advance`] for any system this solver can solve.
+    pub fn advance_with<S: System<R, N>>(
+        &mut self,
+        sys: &S,
+        t: &mut R,
+        y: &mut [R; N],
+        t_end: R,
+    ) -> Result<(), OdeError>
+    where
+        L: LinearSolve<R, N, S>,
+    {
+        check_span(*t, t_end)?;
+        if let StepMode::Fixed(h) = self.mode {
+            if !is_positive(h) {
+                return Err(OdeError::InvalidSpan);
+            }
+        }
+        // Continue the own trajectory only from what was handed out last.
+        let continuing = matches!(self.out, Some((to, yo)) if to == *t && yo == *y);
+        if !continuing {
+            self.t = *t;
+            self.y = *y;
+            self.f0 = None;
+            self.last = None;
+        }
+        let mut attempts: u64 = 0;
+        match self.mode {
+            StepMode::Fixed(h) => {
+                let span = t_end - self.t;
+                if span > R::ZERO {
+                    let (n, h) = fixed_substeps(span, h);
+                    let t_start = self.t;
+                    for k in 0..n {
+                        self.t = t_start + R::of(k as f64) * h;
+                        self.step(sys, t_end, h, &mut attempts)?;
+                    }
+                }
+                self.t = t_end;
+                *y = self.y;
+            }
+            StepMode::Adaptive(_) => {
+                while self.t < t_end {
+                    self.step(sys, t_end, R::ZERO, &mut attempts)?;
+                }
+                *y = match &self.last {
+                    Some(last) if self.dense && self.t > t_end => self.interpolate(last, t_end),
+                    _ => self.y,
+                };
+            }
+        }
+        *t = t_end;
+        self.out = Some((t_end, *y));
+        Ok(())
+    }
+}
+
+impl<R, S, L, const N: usize> Integrator<R, N, S> for Rosenbrock<R, N, L>
+where
+    R: Real,
+    S: System<R, N>,
+    L: LinearSolve<R, N, S>,
+{
+    fn advance(&mut self, sys: &S, t: &mut R, y: &mut [R; N], t_end: R) -> Result<(), OdeError> {
+        self.advance_with(sys, t, y, t_end)
+    }
+}
+
+impl<R: Real, const N: usize, L> Work for Rosenbrock<R, N, L> {
+    fn stats(&self) -> Stats {
+        self.stats
+    }
+    fn reset(&mut self) {
+        self.ctl.h = R::ZERO;
+        self.f0 = None;
+        self.last = None;
+        self.out = None;
+        self.stats = Stats::default();
+    }
+}

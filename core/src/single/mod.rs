@@ -1,0 +1,192 @@
+//! Model No. 3: a 1-DOF mass on one HEM, seed eq. (10), excited by one third of the
+//! vertical engine force.
+//!
+//! State `[x_e, ẋ_e, P_b, P_1, P_2, Q_b, Q_i, Q_d, X_d]`: `x_e` (m) is the mass's
+//! displacement into the mount (compression positive), then the mount's fluid state.
+//! Eq. (10): `m ẍ_e = F(t) − K_r x_e − C_r ẋ_e − (A_m − A_b) P_1 − (A_p − (A_m − A_b)) P_b`.
+//! Output: the force transmitted to the ground, eq. (7).
+//!
+//! The model's analytic Jacobian comes from the mount's partial derivatives
+//! ([`HemParams::fluid_derivatives_and_partials`]); [`SingleSolve`] (`solve.rs`)
+//! solves its Rosenbrock systems by structured elimination. Model No. 3 on an ECU
+//! is this model with [`Rosenbrock`](crate::ode::Rosenbrock) at a fixed step
+//! through [`SingleSolve`] ([`ecu_integrator`]).
+
+mod solve;
+
+pub use solve::{Partials, SingleSolve};
+
+use crate::error::ParamError;
+use crate::excitation::{OrderCoeffs, SpeedProfile};
+use crate::hem::{FluidPartials, HemParams, HEM_STATES, HEM_STATE_NAMES};
+use crate::ode::{Rosenbrock, RosenbrockMethod, StepMode};
+use crate::real::Real;
+use crate::system::{Model, System};
+
+/// Number of states of model No. 3.
+pub const SINGLE_STATES: usize = 2 + HEM_STATES;
+
+/// Names of the states of model No. 3.
+pub const SINGLE_STATE_NAMES: [&str; SINGLE_STATES] = [
+    "x_e",
+    "v_e",
+    HEM_STATE_NAMES[0],
+    HEM_STATE_NAMES[1],
+    HEM_STATE_NAMES[2],
+    HEM_STATE_NAMES[3],
+    HEM_STATE_NAMES[4],
+    HEM_STATE_NAMES[5],
+    HEM_STATE_NAMES[6],
+];
+
+/// Model No. 3. Fields are private: a model that exists is valid.
+#[derive(Debug, Clone, Copy)]
+pub struct SingleMount<R: Real> {
+    hem: HemParams<R>,
+    mass: R,
+    forcing: OrderCoeffs<R>,
+    profile: SpeedProfile<R>,
+}
+
+/// `f(t, y)` of model No. 3 with everything its Jacobian needs.
+#[derive(Debug, Clone, Copy)]
+pub struct Linearization<R: Real> {
+    /// `f(t, y)`.
+    pub f: [R; SINGLE_STATES],
+    /// The mount's partial derivatives.
+    pub fluid: FluidPartials<R>,
+    /// `∂v̇/∂t = (dF/dt)/m` (m/s³).
+    pub dv_dt: R,
+}
+
+impl<R: Real> SingleMount<R> {
+    /// A validated model No. 3 (mass in (0, 1e4] kg, coefficients in [−1e3, 1e3]).
+    pub fn new(
+        hem: HemParams<R>,
+        mass: R,
+        forcing: OrderCoeffs<R>,
+        profile: SpeedProfile<R>,
+    ) -> Result<Self, ParamError> {
+        ParamError::check("single.mass", mass.to_f64(), 0.0, 1e4, true)?;
+        for (name, a) in [
+            ("single.forcing.a1", forcing.a1),
+            ("single.forcing.a2", forcing.a2),
+            ("single.forcing.a3", forcing.a3),
+            ("single.forcing.a4", forcing.a4),
+        ] {
+            ParamError::check(name, a.to_f64(), -1e3, 1e3, false)?;
+        }
+        Ok(SingleMount {
+            hem,
+            mass,
+            forcing,
+            profile,
+        })
+    }
+
+    /// The mount.
+    pub fn hem(&self) -> &HemParams<R> {
+        &self.hem
+    }
+    /// The supported mass m (kg).
+    pub fn mass(&self) -> R {
+        self.mass
+    }
+    /// Excitation along the compression direction (eq. (11) coefficients, N·s²).
+    pub fn forcing(&self) -> &OrderCoeffs<R> {
+        &self.forcing
+    }
+    /// Engine speed versus time.
+    pub fn profile(&self) -> &SpeedProfile<R> {
+        &self.profile
+    }
+
+    /// Excitation force at time `t` (N, compression positive).
+    pub fn force(&self, t: R) -> R {
+        self.forcing.value(&self.profile.phase(t))
+    }
+
+    /// The fluid part of the state.
+    pub fn fluid(y: &[R; SINGLE_STATES]) -> [R; HEM_STATES] {
+        let [_, _, p_b, p_1, p_2, q_b, q_i, q_d, x_d] = *y;
+        [p_b, p_1, p_2, q_b, q_i, q_d, x_d]
+    }
+
+    /// Force transmitted to the ground at `(t, y)`, eq. (7) (N).
+    pub fn transmitted_force(&self, y: &[R; SINGLE_STATES]) -> R {
+        let [x, v, ..] = *y;
+        self.hem.transmitted_force(&Self::fluid(y), x, v)
+    }
+
+    /// Absolute tolerances for adaptive integration, scaled to a stroke `x_ref` (m).
+    pub fn atol(&self, x_ref: R, frac: R) -> [R; SINGLE_STATES] {
+        let [f0, f1, f2, f3, f4, f5, f6] = self.hem.fluid_atol(x_ref, frac);
+        let v_ref = x_ref * R::of(2.0 * core::f64::consts::PI * 50.0);
+        [x_ref * frac, v_ref * frac, f0, f1, f2, f3, f4, f5, f6]
+    }
+
+    /// Eq. (10) with the mount's eqs. (1)–(6) for the excitation force `force` (N).
+    fn eval(&self, force: R, y: &[R; SINGLE_STATES], ds: &[R; HEM_STATES]) -> [R; SINGLE_STATES] {
+        let [x, v, ..] = *y;
+        let a = (force - self.hem.upper_force(&Self::fluid(y), x, v)) / self.mass;
+        let [d0, d1, d2, d3, d4, d5, d6] = *ds;
+        [v, a, d0, d1, d2, d3, d4, d5, d6]
+    }
+
+    /// `f(t, y)`, the mount's partial derivatives and `∂v̇/∂t`, in one pass.
+    pub fn linearize(&self, t: R, y: &[R; SINGLE_STATES]) -> Linearization<R> {
+        let [_, v, ..] = *y;
+        let mut ds = [R::ZERO; HEM_STATES];
+        let fluid = self
+            .hem
+            .fluid_derivatives_and_partials(&Self::fluid(y), v, &mut ds);
+        let (force, rate) = self.forcing.value_and_rate(&self.profile.phase(t));
+        Linearization {
+            f: self.eval(force, y, &ds),
+            fluid,
+            dv_dt: rate / self.mass,
+        }
+    }
+}
+
+impl<R: Real> System<R, SINGLE_STATES> for SingleMount<R> {
+    fn rhs(&self, t: R, y: &[R; SINGLE_STATES], dydt: &mut [R; SINGLE_STATES]) {
+        let [_, v, ..] = *y;
+        let mut ds = [R::ZERO; HEM_STATES];
+        self.hem.fluid_derivatives(&Self::fluid(y), v, &mut ds);
+        *dydt = self.eval(self.force(t), y, &ds);
+    }
+
+    fn jacobian(
+        &self,
+        t: R,
+        y: &[R; SINGLE_STATES],
+        jac: &mut [[R; SINGLE_STATES]; SINGLE_STATES],
+        dfdt: &mut [R; SINGLE_STATES],
+    ) -> bool {
+        let lin = self.linearize(t, y);
+        *jac = Partials::of(self, &lin).dense();
+        *dfdt = [R::ZERO; SINGLE_STATES];
+        if let Some(d) = dfdt.get_mut(1) {
+            *d = lin.dv_dt;
+        }
+        true
+    }
+}
+
+impl<R: Real> Model<R, SINGLE_STATES> for SingleMount<R> {
+    fn output(&self, _t: R, y: &[R; SINGLE_STATES]) -> R {
+        self.transmitted_force(y)
+    }
+}
+
+/// The integrator of model No. 3 on an ECU: Rosenbrock 2(3) at the fixed step `h`
+/// (s), no error estimate, linear systems by [`SingleSolve`]. Per step: one
+/// right-hand side with its Jacobian, one more right-hand side, two solves.
+pub fn ecu_integrator<R: Real>(h: R) -> Rosenbrock<R, SINGLE_STATES, SingleSolve<R>> {
+    Rosenbrock::new(
+        RosenbrockMethod::Ros23,
+        StepMode::Fixed(h),
+        SingleSolve::default(),
+    )
+}
