@@ -17,7 +17,21 @@ pub(crate) fn at<R: Copy + Default, const N: usize>(a: &[R; N], i: usize) -> R {
 /// above it). `piv[k]` is the row swapped with row `k` at step `k`.
 /// Returns `false` when a pivot is zero or not finite (singular matrix).
 pub fn lu_factor<R: Real, const N: usize>(a: &mut [[R; N]; N], piv: &mut [usize; N]) -> bool {
-    for k in 0..N {
+    lu_factor_leading(a, piv, N)
+}
+
+/// [`lu_factor`] of the leading `n×n` block of `a` (`n ≤ N`; the rest is left
+/// as it is): one array type serves models of several sizes.
+pub fn lu_factor_leading<R: Real, const N: usize>(
+    a: &mut [[R; N]; N],
+    piv: &mut [usize; N],
+    n: usize,
+) -> bool {
+    let n = n.min(N);
+    let Some(a) = a.get_mut(..n) else {
+        return false;
+    };
+    for k in 0..n {
         let mut p = k;
         let mut best = R::ZERO;
         for (i, row) in a.iter().enumerate().skip(k) {
@@ -50,7 +64,7 @@ pub fn lu_factor<R: Real, const N: usize>(a: &mut [[R; N]; N], piv: &mut [usize;
             let factor = *lead / pivot;
             *lead = factor;
             if factor != R::ZERO {
-                for (x, &pv) in row.iter_mut().zip(pivot_row.iter()).skip(k + 1) {
+                for (x, &pv) in row.iter_mut().zip(pivot_row.iter()).take(n).skip(k + 1) {
                     *x -= factor * pv;
                 }
             }
@@ -61,8 +75,23 @@ pub fn lu_factor<R: Real, const N: usize>(a: &mut [[R; N]; N], piv: &mut [usize;
 
 /// Solve `a·x = b` in place (`b` becomes `x`) with the factors from [`lu_factor`].
 pub fn lu_solve<R: Real, const N: usize>(lu: &[[R; N]; N], piv: &[usize; N], b: &mut [R; N]) {
+    lu_solve_leading(lu, piv, b, N);
+}
+
+/// [`lu_solve`] with the factors of [`lu_factor_leading`] for the first `n`
+/// entries of `b` (the rest is left as it is).
+pub fn lu_solve_leading<R: Real, const N: usize>(
+    lu: &[[R; N]; N],
+    piv: &[usize; N],
+    b: &mut [R; N],
+    n: usize,
+) {
+    let n = n.min(N);
+    let (Some(lu), Some(piv), Some(b)) = (lu.get(..n), piv.get(..n), b.get_mut(..n)) else {
+        return;
+    };
     for (k, &p) in piv.iter().enumerate() {
-        if p != k && p < N {
+        if p != k && p < n {
             b.swap(k, p);
         }
     }

@@ -10,15 +10,19 @@
 //!
 //! The module compiles on every target; the host uses it for the reference runs.
 
-use hemopt_core::ecu::{self, EcuModel, EcuStepper};
 use hemopt_core::excitation::{OrderCoeffs, SpeedProfile};
 use hemopt_core::hem::{DesignRatios, HemParams, HemRaw, N_DESIGN};
-use hemopt_core::objective::Window;
+use hemopt_core::objective::{band_limited_mean_square, Window};
+use hemopt_core::ode::Rosenbrock;
+use hemopt_core::single::{
+    ecu_integrator, SingleMount, SingleSolve, BASELINE_FORCE_FRACTION, BASELINE_MASS_KG,
+    SINGLE_STATES,
+};
 use hemopt_core::{OdeError, ParamError, Real};
 
-/// Supported mass m of model No. 3 (kg): a third of the 139.5 kg engine
-/// (host `single.mass_kg`).
-pub const MASS_KG: f64 = 139.5 / 3.0;
+/// Supported mass m of model No. 3 (kg): the core's baseline, as the host's
+/// `single.mass_kg` default.
+pub const MASS_KG: f64 = BASELINE_MASS_KG;
 
 /// Vertical engine force, eq. (11) coefficients `[a1, a2, a3, a4]` (N·s²), as the
 /// host derives it (`hemopt::models::vertical_engine_force` with the default
@@ -32,9 +36,10 @@ pub const VERTICAL_FORCE: [f64; 4] = [
     0.0,
 ];
 
-/// Fraction of the vertical engine force that drives the mass, with the sign that
-/// turns an upward engine force into mount extension (host `single.force_fraction`).
-pub const FORCE_FRACTION: f64 = 1.0 / 3.0;
+/// Fraction of the vertical engine force that drives the mass (the core's
+/// baseline, as the host's `single.force_fraction`); its sign turns an upward engine
+/// force into mount extension.
+pub const FORCE_FRACTION: f64 = BASELINE_FORCE_FRACTION;
 
 /// Output sample rate (Hz), also the objective's sample rate.
 pub const SAMPLE_RATE_HZ: f64 = 2000.0;
@@ -146,15 +151,24 @@ pub fn run_up_case<R: Real>(p: (f64, f64, f64, f64)) -> Result<Case<R>, ParamErr
     })
 }
 
-/// Model No. 3 on the ECU path for `ratios` over `case`.
-pub fn model<R: Real>(ratios: &[R; N_DESIGN], case: &Case<R>) -> Result<EcuModel<R>, ParamError> {
-    ecu::ecu_model(mount(ratios)?, R::of(MASS_KG), forcing(), case.profile)
+/// Model No. 3 for `ratios` over `case`.
+pub fn model<R: Real>(
+    ratios: &[R; N_DESIGN],
+    case: &Case<R>,
+) -> Result<SingleMount<R>, ParamError> {
+    SingleMount::new(mount(ratios)?, R::of(MASS_KG), forcing(), case.profile)
+}
+
+/// The ECU integrator at the step [`step_s`]: the core's fixed-step Rosenbrock
+/// 2(3) through the structured solve of model No. 3.
+pub fn integrator<R: Real>() -> Rosenbrock<R, SINGLE_STATES, SingleSolve<R>> {
+    ecu_integrator(R::of(step_s()))
 }
 
 /// The objective (band-limited mean square of the transmitted force, N²) of
 /// `ratios` over `case`, ECU integrator at [`STEPS_PER_SAMPLE`].
 pub fn objective<R: Real>(ratios: &[R; N_DESIGN], case: &Case<R>) -> Result<R, CaseError> {
     let m = model(ratios, case)?;
-    let mut stepper = EcuStepper::new(STEPS_PER_SAMPLE)?;
-    Ok(ecu::band_limited_mean_square(&m, &mut stepper, &case.window)?.mean_square())
+    let mut integ = integrator();
+    Ok(band_limited_mean_square(&m, &mut integ, &case.window)?.mean_square())
 }

@@ -18,7 +18,7 @@ use hemopt::vehicle::powertrain::{PowertrainModel, POWERTRAIN_STATES};
 use hemopt_core::excitation::SpeedProfile;
 use hemopt_core::hem::{DesignRatios, HemParams, HemRaw};
 use hemopt_core::objective::{band_limited_mean_square, Model, Window};
-use hemopt_core::ode::{Dopri5, Integrator, Rosenbrock23, Stats, Tolerances};
+use hemopt_core::ode::{Dopri5, Integrator, Rosenbrock, RosenbrockMethod, Stats, Tolerances, Work};
 
 const X_REF: f64 = 1e-3;
 
@@ -93,15 +93,18 @@ fn run<M: Model<f64, N>, I: Integrator<f64, N>, const N: usize>(
 }
 
 fn tol<const N: usize>(rtol: f64, atol: [f64; N]) -> Tolerances<f64, N> {
-    Tolerances::new(rtol, atol, 1e-14, H_MAX)
+    Tolerances::new(rtol, atol, 1e-14, H_MAX).unwrap()
 }
 
-fn rb<const N: usize>(rtol: f64, atol: [f64; N]) -> Rosenbrock23<f64, N> {
-    Rosenbrock23::adaptive(Tolerances::new(rtol, atol, 1e-14, H_MAX))
+fn rb<const N: usize>(rtol: f64, atol: [f64; N]) -> Rosenbrock<f64, N> {
+    Rosenbrock::adaptive(
+        RosenbrockMethod::Ros23,
+        Tolerances::new(rtol, atol, 1e-14, H_MAX).unwrap(),
+    )
 }
 
 fn dp<const N: usize>(rtol: f64, atol: [f64; N]) -> Dopri5<f64, N> {
-    Dopri5::new(Tolerances::new(rtol, atol, 1e-14, H_MAX))
+    Dopri5::new(Tolerances::new(rtol, atol, 1e-14, H_MAX).unwrap())
 }
 
 fn line(name: &str, (j, s, t): (f64, Stats, f64), reference: f64) {
@@ -121,7 +124,10 @@ fn report() {
     let atol = |frac: f64| m.atol(X_REF, frac);
     println!("model No. 1, default run-up");
     let reference = run::<_, _, FULL_STATES>(&m, dp(1e-9, atol(1e-9)));
-    let ref_rb = run::<_, _, FULL_STATES>(&m, m.rosenbrock(tol(1e-7, atol(1e-7))));
+    let ref_rb = run::<_, _, FULL_STATES>(
+        &m,
+        hemopt::vehicle::rosenbrock(RosenbrockMethod::Ros23, tol(1e-7, atol(1e-7))),
+    );
     println!(
         "reference J = {:.9e} (Dopri5 rtol 1e-9, {} steps, {:.2} s); structured Rosenbrock23 rtol 1e-7: {:.9e} ({:.1e})",
         reference.0,
@@ -133,7 +139,10 @@ fn report() {
     println!("| integrator | J | rel. error | steps | rejected | RHS evals | wall (s) | CPU (s) |");
     println!("|---|---|---|---|---|---|---|---|");
     for t in [1e-3, 1e-4, 1e-5] {
-        let r = run::<_, _, FULL_STATES>(&m, m.rosenbrock(tol(t, atol(t))));
+        let r = run::<_, _, FULL_STATES>(
+            &m,
+            hemopt::vehicle::rosenbrock(RosenbrockMethod::Ros23, tol(t, atol(t))),
+        );
         line(
             &format!("structured Rosenbrock23, rtol = atol_frac = {t:e}"),
             r,
@@ -161,7 +170,10 @@ fn report() {
     }
     let m2 = model2();
     let a2 = m2.atol(X_REF, 1e-4);
-    let r = run::<_, _, POWERTRAIN_STATES>(&m2, m2.rosenbrock(tol(1e-4, a2)));
+    let r = run::<_, _, POWERTRAIN_STATES>(
+        &m2,
+        hemopt::vehicle::rosenbrock(RosenbrockMethod::Ros23, tol(1e-4, a2)),
+    );
     println!(
         "model No. 2, structured Rosenbrock23 1e-4: J = {:.6e} N², {} steps, {} RHS, {:.3} s",
         r.0, r.1.steps, r.1.rhs_evals, r.2
@@ -184,7 +196,13 @@ fn main() {
     let m = model1(true);
     let atol = m.atol(X_REF, 1e-4);
     c.bench_function("model1_objective_structured_rosenbrock23_1e-4", |b| {
-        b.iter(|| run::<_, _, FULL_STATES>(&m, m.rosenbrock(tol(1e-4, atol))).0)
+        b.iter(|| {
+            run::<_, _, FULL_STATES>(
+                &m,
+                hemopt::vehicle::rosenbrock(RosenbrockMethod::Ros23, tol(1e-4, atol)),
+            )
+            .0
+        })
     });
     c.bench_function("model1_objective_core_rosenbrock23_1e-4", |b| {
         b.iter(|| run::<_, _, FULL_STATES>(&m, rb(1e-4, atol)).0)

@@ -1,135 +1,109 @@
-//! Work-precision of the three integrators on model No. 3 during the default
-//! run-up (the decoupler reaches its end stops): error of the transmitted force and
-//! of the objective against a tight reference, versus right-hand-side evaluations
-//! and time. `cargo run --release -p hemopt --example work_precision`.
+//! Work-precision of the integrators on the objective of models No. 3, 2 and 1
+//! during the default run-up, through the production path (`models::evaluate`):
+//! objective error against a tight reference (Rodas4, rtol = atol_frac = 1e-9)
+//! versus CPU time of the evaluating thread, right-hand sides and steps; and the
+//! start-transient bias of the objective (settle 0.5 s against 3 s, with and
+//! without the fade-in of the forcing).
+//!
+//! `cargo run --release -p hemopt --example work_precision [-- MODEL …]`
+//! (default: 3 2 1). The tables in `docs/performance.md` come from it.
 
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // examples and tests fail loudly
 
 use std::time::Instant;
 
-use hemopt::config::Config;
-use hemopt::models;
+use hemopt::config::{Config, Method};
+use hemopt::models::{self, Evaluation, ModelKind};
 use hemopt_core::hem::DesignRatios;
-use hemopt_core::objective::{simulate_sampled, BandLimitedMeanSquare};
-use hemopt_core::ode::{Dopri5, Integrator, Rk4, Rosenbrock23, Tolerances};
-use hemopt_core::single::{SingleMount, SINGLE_STATES};
 
-struct Run {
-    force: Vec<f64>,
-    objective: f64,
-    rhs: u64,
-    steps: u64,
-    seconds: f64,
-    xd_peak: f64,
+/// CPU time of this thread (s), from the scheduler's own account; wall time where
+/// the system has none.
+fn cpu_seconds(start: Instant) -> f64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next()?.parse::<f64>().ok())
+        .map(|ns| ns * 1e-9)
+        .unwrap_or_else(|| start.elapsed().as_secs_f64())
 }
 
-fn run<I: Integrator<f64, SINGLE_STATES>>(
-    m: &SingleMount<f64>,
-    cfg: &Config,
-    mut integ: I,
-) -> Option<Run> {
-    let w = cfg.window().ok()?;
-    let mut acc = BandLimitedMeanSquare::new(&w);
-    let mut force = Vec::new();
-    let mut xd_peak: f64 = 0.0;
-    let t0 = Instant::now();
-    simulate_sampled(m, &mut integ, &w, |t, y| {
-        let f = m.transmitted_force(y);
-        acc.push(t, f);
-        force.push(f);
-        xd_peak = xd_peak.max(y[8].abs());
-    })
-    .ok()?;
-    let s = integ.stats();
-    Some(Run {
-        force,
-        objective: acc.mean_square(),
-        rhs: s.rhs_evals,
-        steps: s.steps,
-        seconds: t0.elapsed().as_secs_f64(),
-        xd_peak,
-    })
+fn eval(cfg: &Config, kind: ModelKind) -> (Evaluation, f64) {
+    let start = Instant::now();
+    let c0 = cpu_seconds(start);
+    let e = models::evaluate(cfg, kind, &DesignRatios::baseline()).unwrap();
+    (e, cpu_seconds(start) - c0)
+}
+
+fn with(method: Method, tol: f64, h_max: f64) -> Config {
+    let mut c = Config::default();
+    c.integrator.method = method;
+    c.integrator.rtol = tol;
+    c.integrator.atol_frac = tol;
+    c.integrator.h_max_s = h_max;
+    c
 }
 
 fn main() {
-    let cfg = Config::default();
-    let prof = cfg.run_up.profile().unwrap();
-    let mut m = models::single_model(&cfg, &DesignRatios::baseline(), prof).unwrap();
-    // Drive harder than the default so that the decoupler reaches its end stops
-    // (the stiff case); the factor is printed with the results.
-    let boost: f64 = std::env::args()
-        .nth(1)
-        .and_then(|a| a.parse().ok())
-        .unwrap_or(3.0);
-    m.forcing = m.forcing.scaled(boost);
-    let atol = |frac: f64| m.atol(models::X_REF, frac);
-    let reference = run(
-        &m,
-        &cfg,
-        Dopri5::new(Tolerances::new(1e-11, atol(1e-11), 1e-15, 1e-4)),
-    )
-    .unwrap();
-    let scale = reference.force.iter().fold(0.0f64, |a, b| a.max(b.abs()));
-    println!(
-        "forcing x{boost}; reference: Dopri5 rtol 1e-11: J = {:.6e} N², {} rhs, decoupler peak {:.3} mm (X_dmax 0.5 mm)",
-        reference.objective,
-        reference.rhs,
-        reference.xd_peak * 1e3
-    );
-    println!(
-        "| method | setting | max force error (% of peak) | objective error (%) | rhs evals | steps | rhs per simulated s | time (ms) |"
-    );
-    println!("|---|---|---|---|---|---|---|---|");
-    let dur = cfg.window().unwrap().t_end;
-    let report = |name: &str, setting: String, r: Option<Run>| match r {
-        Some(r) => {
-            let e = r
-                .force
-                .iter()
-                .zip(&reference.force)
-                .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
+    let args: Vec<u8> = std::env::args()
+        .skip(1)
+        .filter_map(|a| a.parse().ok())
+        .collect();
+    let models_to_run = if args.is_empty() { vec![3, 2, 1] } else { args };
+    for n in models_to_run {
+        let kind = ModelKind::from_number(n).unwrap();
+        let (reference, ref_s) = eval(&with(Method::Rodas4, 1e-9, 5e-4), kind);
+        println!(
+            "\n### Model No. {n}: reference J = {:.9e} {} (Rodas4 1e-9: {} steps, {:.1} s)\n",
+            reference.objective,
+            kind.objective_unit(),
+            reference.stats.steps,
+            ref_s
+        );
+        println!("| method | rtol = atol_frac | h_max (s) | objective error | CPU (ms) | RHS | steps | rejected |");
+        println!("|---|---|---|---|---|---|---|---|");
+        let rows: [(Method, &str, &[f64]); 3] = [
+            (
+                Method::Rosenbrock23,
+                "Ros23",
+                &[1e-2, 3e-3, 1e-3, 3e-4, 1e-4, 1e-5, 1e-6],
+            ),
+            (
+                Method::Rodas4,
+                "Rodas4",
+                &[1e-2, 3e-3, 1e-3, 3e-4, 1e-4, 1e-5, 1e-6],
+            ),
+            (Method::Dopri5, "Dopri5", &[1e-3, 1e-4]),
+        ];
+        for (method, name, tols) in rows {
+            for &tol in tols {
+                for h_max in [5e-4, 1e-2] {
+                    let (e, s) = eval(&with(method, tol, h_max), kind);
+                    let err = (e.objective - reference.objective).abs() / reference.objective;
+                    println!(
+                        "| {name} | {tol:.0e} | {h_max:.0e} | {err:.2e} | {:.1} | {} | {} | {} |",
+                        1e3 * s,
+                        e.stats.rhs_evals,
+                        e.stats.steps,
+                        e.stats.rejected
+                    );
+                }
+            }
+        }
+        // Start transient: the same run-up after 0.5 s and after 3 s at the start
+        // speed, tight tolerances, with and without the fade-in.
+        println!("\n| fade-in (s) | J, settle 0.5 s | J, settle 3 s | start-transient bias |");
+        println!("|---|---|---|---|");
+        for fade in [0.0, Config::default().run_up.fade_in_s] {
+            let mut c = with(Method::Rodas4, 1e-7, 5e-4);
+            c.run_up.fade_in_s = fade;
+            let (short, _) = eval(&c, kind);
+            c.run_up.t_settle_s = 3.0;
+            let (long, _) = eval(&c, kind);
             println!(
-                "| {name} | {setting} | {:.3e} | {:.3e} | {} | {} | {:.0} | {:.1} |",
-                100.0 * e / scale,
-                100.0 * (r.objective - reference.objective).abs() / reference.objective,
-                r.rhs,
-                r.steps,
-                r.rhs as f64 / dur,
-                1e3 * r.seconds
+                "| {fade} | {:.6e} | {:.6e} | {:.2e} |",
+                short.objective,
+                long.objective,
+                (short.objective - long.objective) / long.objective
             );
         }
-        None => println!("| {name} | {setting} | failed | | | | | |"),
-    };
-    for rtol in [1e-3, 1e-4, 1e-5, 1e-6, 1e-7] {
-        report(
-            "Rosenbrock23",
-            format!("rtol {rtol:e}"),
-            run(
-                &m,
-                &cfg,
-                Rosenbrock23::adaptive(Tolerances::new(rtol, atol(rtol), 1e-15, 5e-4)),
-            ),
-        );
-    }
-    for rtol in [1e-3, 1e-4, 1e-5, 1e-6, 1e-7] {
-        report(
-            "Dopri5",
-            format!("rtol {rtol:e}"),
-            run(
-                &m,
-                &cfg,
-                Dopri5::new(Tolerances::new(rtol, atol(rtol), 1e-15, 5e-4)),
-            ),
-        );
-    }
-    for h in [2e-6, 1e-6, 5e-7] {
-        report("RK4", format!("h {h:e} s"), run(&m, &cfg, Rk4::new(h)));
-    }
-    for h in [1e-4, 5e-5, 2e-5, 1e-5] {
-        report(
-            "Rosenbrock23 fixed",
-            format!("h {h:e} s"),
-            run(&m, &cfg, Rosenbrock23::fixed(h)),
-        );
     }
 }

@@ -7,7 +7,6 @@ use std::path::{Path, PathBuf};
 use clap::{Args, Parser, Subcommand};
 use hemopt_core::hem::DesignRatios;
 use hemopt_core::objective::{improvement_percent, Window};
-use hemopt_core::single::{SINGLE_STATES, SINGLE_STATE_NAMES};
 use serde_json::json;
 
 use crate::config::Config;
@@ -439,23 +438,12 @@ fn simulate(cfg: &Config, a: &SimulateArgs, json_out: bool) -> Result<(), Hemopt
             crate::output::ensure_dir(dir)?;
         }
     }
-    let (header, rows) = match kind {
-        ModelKind::Single => {
-            let m = models::single_model(cfg, &design, profile)?;
-            let atol = m.atol(models::X_REF, cfg.integrator.atol_frac);
-            let integ = models::AnyIntegrator::<SINGLE_STATES>::from_config(cfg, atol);
-            let mut rows = Vec::new();
-            models::run_samples(&m, integ, &window, &SINGLE_STATE_NAMES, |t, y| {
-                let mut r = vec![t, profile.rpm(t), m.force(t), m.transmitted_force(y)];
-                r.extend_from_slice(y);
-                rows.push(r);
-            })?;
-            let mut h = vec!["t_s", "rpm", "excitation_n", "transmitted_force_n"];
-            h.extend(SINGLE_STATE_NAMES);
-            (h, rows)
-        }
-        _ => crate::wiring::simulate_vehicle(cfg, kind, &design, profile, &window)?,
-    };
+    let header = models::series::columns(kind);
+    let mut rows = Vec::new();
+    models::series::simulate(cfg, kind, &design, profile, &window, |r| {
+        rows.push(r.to_vec());
+        Ok(())
+    })?;
     let bytes = csv_bytes(&header, &rows)?;
     write_atomic(&a.out, &bytes)?;
     if json_out {
@@ -604,8 +592,8 @@ fn dts_bench(a: &DtsBenchArgs, json_out: bool) -> Result<(), HemoptError> {
 fn modes(cfg: &Config, a: &ModesArgs, json_out: bool) -> Result<(), HemoptError> {
     use crate::modes::FluidTreatment;
     let kind = match a.model {
-        1 => crate::vehicle::ModelKind::FullVehicle,
-        2 => crate::vehicle::ModelKind::Powertrain,
+        1 => ModelKind::Full,
+        2 => ModelKind::Powertrain,
         n => {
             return Err(input(
                 "--model",

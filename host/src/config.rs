@@ -173,8 +173,8 @@ pub struct SingleConfig {
 impl Default for SingleConfig {
     fn default() -> Self {
         SingleConfig {
-            mass_kg: 139.5 / 3.0,
-            force_fraction: 1.0 / 3.0,
+            mass_kg: hemopt_core::single::BASELINE_MASS_KG,
+            force_fraction: hemopt_core::single::BASELINE_FORCE_FRACTION,
         }
     }
 }
@@ -187,10 +187,15 @@ pub struct RunUpConfig {
     pub rpm_start: f64,
     /// End speed (rpm).
     pub rpm_end: f64,
-    /// Time at the start speed before the ramp, excluded from the average (s).
+    /// Time at the start speed before the ramp, excluded from the average (s). The
+    /// default, 0.5 s plus 16 revolutions at 1000 rpm, lets the start transient
+    /// decay (docs/model.md) and starts the ramp at the crank angle of 0.5 s.
     pub t_settle_s: f64,
     /// Ramp duration (s).
     pub t_ramp_s: f64,
+    /// The engine forcing rises from zero over this time (s), a `sin²` ramp, so
+    /// that switching it on does not leave a transient in the averaging window.
+    pub fade_in_s: f64,
 }
 
 impl Default for RunUpConfig {
@@ -198,8 +203,9 @@ impl Default for RunUpConfig {
         RunUpConfig {
             rpm_start: 1000.0,
             rpm_end: 5000.0,
-            t_settle_s: 0.5,
+            t_settle_s: 1.46,
             t_ramp_s: 4.0,
+            fade_in_s: 0.0,
         }
     }
 }
@@ -207,17 +213,18 @@ impl Default for RunUpConfig {
 impl RunUpConfig {
     /// The speed profile.
     pub fn profile(&self) -> Result<SpeedProfile<f64>, ParamError> {
-        SpeedProfile::run_up(self.rpm_start, self.rpm_end, self.t_settle_s, self.t_ramp_s).map_err(
-            |e| ParamError {
+        SpeedProfile::run_up(self.rpm_start, self.rpm_end, self.t_settle_s, self.t_ramp_s)
+            .and_then(|p| p.with_fade_in(self.fade_in_s))
+            .map_err(|e| ParamError {
                 // Name the fields as the configuration spells them.
                 field: match e.field {
                     "run_up.t_settle" => "run_up.t_settle_s",
                     "run_up.t_ramp" => "run_up.t_ramp_s",
+                    "excitation.fade_in_s" => "run_up.fade_in_s",
                     f => f,
                 },
                 ..e
-            },
-        )
+            })
     }
 }
 
@@ -244,9 +251,10 @@ impl Default for ObjectiveConfig {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Method {
-    /// L-stable Rosenbrock 2(3): the default, chosen from the work-precision table
-    /// (the decoupler end stop makes the equations stiff; docs/performance.md).
+    /// L-stable Rosenbrock 2(3) (`ode23s`) with dense output.
     Rosenbrock23,
+    /// L-stable Rodas4 with dense output.
+    Rodas4,
     /// Dormand–Prince 5(4).
     Dopri5,
     /// Fixed-step RK4.
@@ -275,7 +283,7 @@ impl Default for IntegratorConfig {
             method: Method::Rosenbrock23,
             rtol: 1e-4,
             atol_frac: 1e-4,
-            h_max_s: 5e-4,
+            h_max_s: 1e-2,
             rk4_step_s: 2e-7,
         }
     }

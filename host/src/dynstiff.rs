@@ -11,7 +11,7 @@
 //! must agree to a relative tolerance.
 
 use hemopt_core::hem::{HemParams, Shaker, HEM_STATES};
-use hemopt_core::ode::{Integrator, Rosenbrock23, Tolerances};
+use hemopt_core::ode::{Integrator, Rosenbrock, RosenbrockMethod, Tolerances};
 use hemopt_core::OdeError;
 use serde::Serialize;
 
@@ -82,8 +82,11 @@ pub fn measure(
     };
     let period = 1.0 / frequency_hz;
     let atol = hem.fluid_atol(amplitude_m, settings.atol_frac);
-    let tol = Tolerances::new(settings.rtol, atol, 1e-14, period / 8.0);
-    let mut integ = Rosenbrock23::adaptive(tol);
+    // The tolerances come validated from the configuration; what can still fail is
+    // a step limit (an eighth of the period) that is not a positive number.
+    let tol = Tolerances::new(settings.rtol, atol, 1e-14, period / 8.0)
+        .map_err(|_| OdeError::InvalidSpan)?;
+    let mut integ = Rosenbrock::adaptive(RosenbrockMethod::Rodas4, tol);
     let mut y = [0.0; HEM_STATES];
     let mut t = 0.0;
     let n = settings.samples_per_cycle.max(8);

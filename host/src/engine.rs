@@ -39,7 +39,7 @@
 //! The coefficients are reported in the paper's frame (x vertical, y longitudinal,
 //! z lateral; see [`crate::vehicle::nvh_to_paper`]) and act at the engine CG.
 
-use hemopt_core::excitation::OrderCoeffs;
+use hemopt_core::excitation::{OrderCoeffs, Phase};
 use serde::{Deserialize, Serialize};
 
 /// A configuration value outside its allowed range.
@@ -236,14 +236,19 @@ impl EngineCoefficients {
         self.force[0]
     }
 
-    /// `[F_x, F_y, F_z, T_x, T_y, T_z]` at crank angle `theta` (rad) and speed
-    /// `omega` (rad/s): N and N·m.
-    pub fn eval(&self, theta: f64, omega: f64) -> [f64; 6] {
-        let w2 = omega * omega;
-        let (s1, c1) = theta.sin_cos();
-        let (s2, c2) = (2.0 * theta).sin_cos();
-        self.components()
-            .map(|a| w2 * (a.a1 * s1 + a.a2 * c1 + a.a3 * c2 + a.a4 * s2))
+    /// `[F_x, F_y, F_z, T_x, T_y, T_z]` at the engine's `phase`: N and N·m.
+    pub fn eval(&self, phase: &Phase<f64>) -> [f64; 6] {
+        self.components().map(|a| a.value(phase))
+    }
+
+    /// [`eval`](Self::eval) and its time derivative (N/s, N·m/s).
+    pub fn eval_with_rate(&self, phase: &Phase<f64>) -> ([f64; 6], [f64; 6]) {
+        let mut v = [0.0; 6];
+        let mut r = [0.0; 6];
+        for ((a, vo), ro) in self.components().iter().zip(v.iter_mut()).zip(r.iter_mut()) {
+            (*vo, *ro) = a.value_and_rate(phase);
+        }
+        (v, r)
     }
 
     /// Every coefficient multiplied by `k`.

@@ -19,4 +19,3 @@ pub mod plot;
 pub mod reproduce;
 pub mod study;
 pub mod vehicle;
-pub mod wiring;

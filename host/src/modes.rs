@@ -20,8 +20,10 @@ use hemopt_core::hem::{DesignRatios, HemParams};
 use hemopt_core::linalg::{lu_factor, lu_solve};
 use serde::Serialize;
 
+use crate::models::ModelKind;
 use crate::vehicle::config::VehicleConfig;
-use crate::vehicle::{ModelKind, Structure, VehicleError};
+use crate::vehicle::structure::Structure;
+use crate::vehicle::VehicleError;
 
 /// How the mount fluid enters the linear model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -74,7 +76,14 @@ fn structure(
     let k_scale = ratios.values()[0];
     let mut st = match kind {
         ModelKind::Powertrain => Structure::powertrain(&cfg.powertrain, k_scale)?,
-        ModelKind::FullVehicle => Structure::full(cfg, k_scale)?,
+        ModelKind::Full => Structure::full(cfg, k_scale)?,
+        ModelKind::Single => {
+            return Err(VehicleError::Config {
+                field: "--model".into(),
+                value: 3.0,
+                allowed: "1 or 2 (model No. 3 has one degree of freedom)".into(),
+            })
+        }
     };
     if fluid == FluidTreatment::LockedStatic {
         st.add_axial_stiffness(locked_fluid_stiffness(&fl));

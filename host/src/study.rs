@@ -120,7 +120,7 @@ struct SteadyVisitor<'a> {
 
 impl ModelVisitor for SteadyVisitor<'_> {
     type Out = SteadyPeak;
-    fn visit<M: Model<f64, N> + Sync, I: Integrator<f64, N>, const N: usize>(
+    fn visit<M: Model<f64, N> + Sync, I: Integrator<f64, N, M>, const N: usize>(
         self,
         model: &M,
         mut integ: I,
@@ -411,7 +411,7 @@ struct RunUpVisitor<'a> {
 
 impl ModelVisitor for RunUpVisitor<'_> {
     type Out = RunUpCurve;
-    fn visit<M: Model<f64, N> + Sync, I: Integrator<f64, N>, const N: usize>(
+    fn visit<M: Model<f64, N> + Sync, I: Integrator<f64, N, M>, const N: usize>(
         self,
         model: &M,
         integ: I,

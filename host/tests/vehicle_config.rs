@@ -3,9 +3,10 @@
 
 #![allow(clippy::unwrap_used, clippy::panic)]
 
+use hemopt::models::ModelKind;
 use hemopt::modes::{modes_with_design, FluidTreatment};
 use hemopt::vehicle::config::VehicleConfig;
-use hemopt::vehicle::{ModelKind, VehicleError};
+use hemopt::vehicle::VehicleError;
 use hemopt_core::hem::{DesignRatios, HemParams, HemRaw};
 
 #[test]

@@ -10,7 +10,7 @@ use hemopt::vehicle::full::{FullVehicleModel, FULL_STATES, FULL_STATE_NAMES};
 use hemopt::vehicle::powertrain::{PowertrainModel, POWERTRAIN_STATES};
 use hemopt_core::excitation::SpeedProfile;
 use hemopt_core::hem::{DesignRatios, HemParams, HemRaw, P_1};
-use hemopt_core::ode::{Integrator, Rosenbrock23, System, Tolerances};
+use hemopt_core::ode::{Integrator, Rosenbrock, RosenbrockMethod, System, Tolerances, Work};
 
 fn hem() -> HemParams<f64> {
     HemParams::new(HemRaw::baseline()).unwrap()
@@ -44,10 +44,14 @@ fn analytic_jacobian_matches_central_differences_of_the_rhs() {
     let atol = m.atol(1e-3, 1e-4);
     let mut y = [0.0; FULL_STATES];
     let mut t = 0.0;
-    let mut integ = m.rosenbrock(Tolerances::new(1e-5, atol, 1e-14, 5e-4));
+    let mut integ = hemopt::vehicle::rosenbrock(
+        RosenbrockMethod::Ros23,
+        Tolerances::new(1e-5, atol, 1e-14, 5e-4).unwrap(),
+    );
     integ.advance(&m, &mut t, &mut y, 0.137).unwrap();
     let mut ja = [[0.0; FULL_STATES]; FULL_STATES];
-    assert!(m.jacobian(t, &y, &mut ja));
+    let mut dt = [0.0; FULL_STATES];
+    assert!(m.jacobian(t, &y, &mut ja, &mut dt));
     let scale = m.atol(1e-3, 1.0);
     let mut jf = [[0.0; FULL_STATES]; FULL_STATES];
     for j in 0..FULL_STATES {
@@ -84,9 +88,10 @@ fn analytic_jacobian_matches_central_differences_of_the_rhs() {
 fn structured_rosenbrock_takes_the_same_steps_as_the_core_dense_one() {
     let m = powertrain(3500.0);
     let atol = m.atol(1e-3, 1e-4);
-    let tol = Tolerances::new(1e-4, atol, 1e-14, 5e-4);
-    let mut core = Rosenbrock23::adaptive(tol);
-    let mut ours = m.rosenbrock(tol);
+    let tol = Tolerances::new(1e-4, atol, 1e-14, 5e-4).unwrap();
+    let mut core = Rosenbrock::adaptive(RosenbrockMethod::Ros23, tol);
+    // (dense LU of the model's analytic Jacobian)
+    let mut ours = hemopt::vehicle::rosenbrock(RosenbrockMethod::Ros23, tol);
     let (mut ya, mut yb) = ([0.0; POWERTRAIN_STATES], [0.0; POWERTRAIN_STATES]);
     let (mut ta, mut tb) = (0.0, 0.0);
     for k in 1..=400 {
@@ -105,8 +110,8 @@ fn structured_rosenbrock_takes_the_same_steps_as_the_core_dense_one() {
             yb[i]
         );
     }
-    // and it spends fewer right-hand sides: the time derivative is analytic
-    assert!(ours.stats().rhs_evals < core.stats().rhs_evals);
+    // and the same right-hand sides: both Jacobians and ∂f/∂t are analytic
+    assert_eq!(ours.stats().rhs_evals, core.stats().rhs_evals);
 }
 
 #[test]
@@ -149,7 +154,10 @@ fn seat_acceleration_equals_the_body_rows_of_the_rhs() {
     let atol = m.atol(1e-3, 1e-4);
     let mut y = [0.0; FULL_STATES];
     let mut t = 0.0;
-    let mut integ = m.rosenbrock(Tolerances::new(1e-5, atol, 1e-14, 5e-4));
+    let mut integ = hemopt::vehicle::rosenbrock(
+        RosenbrockMethod::Ros23,
+        Tolerances::new(1e-5, atol, 1e-14, 5e-4).unwrap(),
+    );
     integ.advance(&m, &mut t, &mut y, 0.05).unwrap();
     let mut dy = [0.0; FULL_STATES];
     m.rhs(t, &y, &mut dy);

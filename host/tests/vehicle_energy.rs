@@ -58,7 +58,7 @@ fn decay<S, const N: usize>(
 where
     S: hemopt_core::ode::System<f64, N>,
 {
-    let mut integ = Dopri5::new(Tolerances::new(1e-11, atol, 1e-16, 1e-4));
+    let mut integ = Dopri5::new(Tolerances::new(1e-11, atol, 1e-16, 1e-4).unwrap());
     let (mut t, mut y) = (0.0, y0);
     let e0 = energy(&y);
     let mut prev = e0;

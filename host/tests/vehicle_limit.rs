@@ -10,7 +10,7 @@ use hemopt::vehicle::full::{FullVehicleModel, FULL_STATES};
 use hemopt::vehicle::powertrain::{PowertrainModel, POWERTRAIN_STATES};
 use hemopt_core::excitation::SpeedProfile;
 use hemopt_core::hem::{DesignRatios, HemParams, HemRaw};
-use hemopt_core::ode::{Integrator, Tolerances};
+use hemopt_core::ode::{Integrator, RosenbrockMethod, Tolerances};
 
 const SAMPLES: u32 = 800;
 const DT: f64 = 5e-4;
@@ -29,7 +29,10 @@ fn powertrain_forces() -> Vec<[f64; 3]> {
         profile(),
     )
     .unwrap();
-    let mut integ = m.rosenbrock(Tolerances::new(1e-7, m.atol(1e-3, 1e-7), 1e-14, DT));
+    let mut integ = hemopt::vehicle::rosenbrock(
+        RosenbrockMethod::Ros23,
+        Tolerances::new(1e-7, m.atol(1e-3, 1e-7), 1e-14, DT).unwrap(),
+    );
     let (mut t, mut y) = (0.0, [0.0; POWERTRAIN_STATES]);
     (1..=SAMPLES)
         .map(|k| {
@@ -55,7 +58,10 @@ fn full_forces(body_scale: f64) -> Vec<[f64; 3]> {
         profile(),
     )
     .unwrap();
-    let mut integ = m.rosenbrock(Tolerances::new(1e-7, m.atol(1e-3, 1e-7), 1e-14, DT));
+    let mut integ = hemopt::vehicle::rosenbrock(
+        RosenbrockMethod::Ros23,
+        Tolerances::new(1e-7, m.atol(1e-3, 1e-7), 1e-14, DT).unwrap(),
+    );
     let (mut t, mut y) = (0.0, [0.0; FULL_STATES]);
     (1..=SAMPLES)
         .map(|k| {

@@ -3,9 +3,9 @@
 
 #![allow(clippy::unwrap_used, clippy::panic)]
 
+use hemopt::models::ModelKind;
 use hemopt::modes::{modes, static_deflection, FluidTreatment, Mode};
 use hemopt::vehicle::config::VehicleConfig;
-use hemopt::vehicle::ModelKind;
 use hemopt_core::hem::{HemParams, HemRaw};
 
 fn hem() -> HemParams<f64> {
@@ -47,7 +47,7 @@ fn powertrain_rubber_only_modes_match_the_baseline_within_ten_percent() {
 #[test]
 fn full_vehicle_rubber_only_modes_match_the_baseline_within_ten_percent() {
     let m = modes(
-        ModelKind::FullVehicle,
+        ModelKind::Full,
         &VehicleConfig::default(),
         &hem(),
         FluidTreatment::RubberOnly,

@@ -10,6 +10,7 @@ use hemopt::vehicle::powertrain::PowertrainModel;
 use hemopt_core::excitation::SpeedProfile;
 use hemopt_core::hem::{DesignRatios, HemParams, HemRaw};
 use hemopt_core::objective::{band_limited_mean_square, Window};
+use hemopt_core::ode::RosenbrockMethod;
 use hemopt_core::ode::Tolerances;
 
 fn profile() -> SpeedProfile<f64> {
@@ -33,7 +34,10 @@ fn full_objective(ratios: [f64; 5]) -> f64 {
         profile(),
     )
     .unwrap();
-    let mut integ = m.rosenbrock(Tolerances::new(1e-4, m.atol(1e-3, 1e-4), 1e-14, 5e-4));
+    let mut integ = hemopt::vehicle::rosenbrock(
+        RosenbrockMethod::Ros23,
+        Tolerances::new(1e-4, m.atol(1e-3, 1e-4), 1e-14, 5e-4).unwrap(),
+    );
     band_limited_mean_square(&m, &mut integ, &window())
         .unwrap()
         .mean_square()
@@ -60,7 +64,10 @@ fn model_2_objective_is_finite_and_positive_at_the_baseline() {
         profile(),
     )
     .unwrap();
-    let mut integ = m.rosenbrock(Tolerances::new(1e-4, m.atol(1e-3, 1e-4), 1e-14, 5e-4));
+    let mut integ = hemopt::vehicle::rosenbrock(
+        RosenbrockMethod::Ros23,
+        Tolerances::new(1e-4, m.atol(1e-3, 1e-4), 1e-14, 5e-4).unwrap(),
+    );
     let acc = band_limited_mean_square(&m, &mut integ, &window()).unwrap();
     let j = acc.mean_square();
     println!("model No. 2 baseline J = {j:e} N², peak {} N", acc.peak());

@@ -9,7 +9,7 @@ use hemopt::vehicle::full::{FullVehicleModel, FULL_STATES};
 use hemopt::vehicle::powertrain::{PowertrainModel, POWERTRAIN_STATES};
 use hemopt_core::excitation::{OrderCoeffs, SpeedProfile};
 use hemopt_core::hem::{DesignRatios, HemParams, HemRaw};
-use hemopt_core::ode::{Integrator, Tolerances};
+use hemopt_core::ode::{Integrator, RosenbrockMethod, Tolerances};
 
 fn symmetric() -> VehicleConfig {
     let mut c = VehicleConfig::default();
@@ -59,7 +59,10 @@ fn symmetric_vehicle_under_vertical_forcing_does_not_roll() {
     )
     .unwrap();
     let atol = m.atol(1e-3, 1e-6);
-    let mut integ = m.rosenbrock(Tolerances::new(1e-6, atol, 1e-14, 5e-4));
+    let mut integ = hemopt::vehicle::rosenbrock(
+        RosenbrockMethod::Ros23,
+        Tolerances::new(1e-6, atol, 1e-14, 5e-4).unwrap(),
+    );
     let (mut t, mut y) = (0.0, [0.0; FULL_STATES]);
     let (mut in_plane, mut out_plane, mut wheel_asym) = (0.0f64, 0.0f64, 0.0f64);
     for k in 1..=700 {
@@ -101,7 +104,10 @@ fn symmetric_powertrain_under_vertical_forcing_does_not_roll() {
     )
     .unwrap();
     let atol = m.atol(1e-3, 1e-6);
-    let mut integ = m.rosenbrock(Tolerances::new(1e-6, atol, 1e-14, 5e-4));
+    let mut integ = hemopt::vehicle::rosenbrock(
+        RosenbrockMethod::Ros23,
+        Tolerances::new(1e-6, atol, 1e-14, 5e-4).unwrap(),
+    );
     let (mut t, mut y) = (0.0, [0.0; POWERTRAIN_STATES]);
     let (mut in_plane, mut out_plane) = (0.0f64, 0.0f64);
     for k in 1..=400 {

@@ -243,7 +243,10 @@ fn reference(
     let atol = m.atol(models::X_REF, cfg.integrator.atol_frac);
     let j = models::run_objective(
         &m,
-        models::AnyIntegrator::<SINGLE_STATES>::from_config(&cfg, atol),
+        models::AnyIntegrator::<SINGLE_STATES, hemopt_core::single::SingleSolve<f64>>::from_config(
+            &cfg, atol,
+        )
+        .unwrap(),
         window,
         &SINGLE_STATE_NAMES,
     )
@@ -252,7 +255,10 @@ fn reference(
     let mut series = Vec::new();
     models::run_samples(
         &m,
-        models::AnyIntegrator::<SINGLE_STATES>::from_config(&cfg, atol),
+        models::AnyIntegrator::<SINGLE_STATES, hemopt_core::single::SingleSolve<f64>>::from_config(
+            &cfg, atol,
+        )
+        .unwrap(),
         window,
         &SINGLE_STATE_NAMES,
         |_, y| series.push(m.transmitted_force(y)),
@@ -268,7 +274,10 @@ fn reference_objective(ratios: [f64; 5], profile: SpeedProfile<f64>, window: &Wi
     let atol = m.atol(models::X_REF, cfg.integrator.atol_frac);
     models::run_objective(
         &m,
-        models::AnyIntegrator::<SINGLE_STATES>::from_config(&cfg, atol),
+        models::AnyIntegrator::<SINGLE_STATES, hemopt_core::single::SingleSolve<f64>>::from_config(
+            &cfg, atol,
+        )
+        .unwrap(),
         window,
         &SINGLE_STATE_NAMES,
     )
@@ -369,11 +378,11 @@ fn host_f32_case(name: &str) -> (f32, Vec<f32>) {
         _ => setup::run_up_case::<f32>(setup::RUN_UP).unwrap(),
     };
     let m = setup::model(&[1.0f32; 5], &case).unwrap();
-    let mut st = hemopt_core::ecu::EcuStepper::new(setup::STEPS_PER_SAMPLE).unwrap();
+    let mut st = setup::integrator::<f32>();
     let mut acc = hemopt_core::objective::BandLimitedMeanSquare::new(&case.window);
     let mut series = Vec::new();
     let mut k = 0u64;
-    hemopt_core::ecu::simulate_sampled(&m, &mut st, &case.window, |t, y| {
+    hemopt_core::objective::simulate_sampled(&m, &mut st, &case.window, |t, y| {
         let f = hemopt_core::objective::Model::output(&m, t, y);
         acc.push(t, f);
         if k.is_multiple_of(setup::SERIES_EVERY) {
@@ -620,7 +629,7 @@ fn the_ecu_integrator_is_the_cheapest_that_holds_the_stiff_end_stop() {
     let b = &firmware().integrators;
     let per = |n: &str| b.int(&format!("bench.{n}.insns_per_step"));
     let step = |n: &str| f64::from(b.real(&format!("bench.{n}.step_s")));
-    for n in ["ecu", "ros23_analytic", "ros23_fd", "rk4", "rk4_core"] {
+    for n in ["ecu", "ros23_dense", "rodas4_dense", "rk4"] {
         assert_eq!(
             b.int(&format!("bench.{n}.finite")),
             1,
@@ -629,7 +638,7 @@ fn the_ecu_integrator_is_the_cheapest_that_holds_the_stiff_end_stop() {
     }
     // Instructions per second of simulated time.
     let cost = |n: &str| per(n) as f64 / step(n);
-    for n in ["ros23_analytic", "ros23_fd", "rk4", "rk4_core"] {
+    for n in ["ros23_dense", "rodas4_dense", "rk4"] {
         assert!(
             cost("ecu") < cost(n),
             "ecu costs {:e} instructions per simulated second, {n} {:e}",

@@ -1,5 +1,5 @@
 //! Property: the embedded path of model No. 3 (f32, the ECU's fixed-step
-//! linearly implicit formula [`hemopt_core::ecu::EcuStepper`] at 20 µs, as the
+//! linearly implicit formula [`hemopt_core::single::ecu_integrator`] at 20 µs, as the
 //! firmware runs it) agrees with the host reference (f64, adaptive Rosenbrock 2(3)
 //! at rtol = atol_frac = 1e-7) on the transmitted force and on the objective, for
 //! random designs in [0.5, 2]^5 and random constant engine speeds.
@@ -13,10 +13,10 @@
 
 use hemopt::config::{Config, Method};
 use hemopt::models;
-use hemopt_core::ecu::{self, EcuStepper};
 use hemopt_core::excitation::SpeedProfile;
 use hemopt_core::hem::DesignRatios;
-use hemopt_core::objective::{BandLimitedMeanSquare, Model, Window};
+use hemopt_core::objective::{simulate_sampled, BandLimitedMeanSquare, Model, Window};
+use hemopt_core::single::SingleSolve;
 use hemopt_core::single::{SINGLE_STATES, SINGLE_STATE_NAMES};
 use hemopt_firmware_sim::setup;
 use proptest::prelude::*;
@@ -80,7 +80,7 @@ fn host(ratios: [f32; 5], rpm: f32) -> Run {
     let mut series = Vec::new();
     models::run_samples::<_, _, _, SINGLE_STATES>(
         &m,
-        models::AnyIntegrator::from_config(&cfg, atol),
+        models::AnyIntegrator::<SINGLE_STATES, SingleSolve<f64>>::from_config(&cfg, atol).unwrap(),
         &window,
         &SINGLE_STATE_NAMES,
         |t, y| {
@@ -110,10 +110,10 @@ fn embedded(ratios: [f32; 5], rpm: f32) -> Run {
         .unwrap(),
     };
     let m = setup::model(&ratios, &case).unwrap();
-    let mut st = EcuStepper::<f32>::new(setup::STEPS_PER_SAMPLE).unwrap();
+    let mut st = setup::integrator::<f32>();
     let mut acc = BandLimitedMeanSquare::new(&case.window);
     let mut series = Vec::new();
-    ecu::simulate_sampled(&m, &mut st, &case.window, |t, y| {
+    simulate_sampled(&m, &mut st, &case.window, |t, y| {
         let f = m.output(t, y);
         acc.push(t, f);
         if f64::from(t) >= T_START - 1e-6 {

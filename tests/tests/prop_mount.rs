@@ -14,7 +14,7 @@ use std::f64::consts::PI;
 
 use hemopt::dynstiff::{measure, DynStiffSettings};
 use hemopt_core::hem::{Decoupler, HemParams, HemRaw, Shaker, HEM_STATES, P_1, P_2, Q_D, Q_I, X_D};
-use hemopt_core::ode::{Dopri5, Integrator, Rosenbrock23, System, Tolerances};
+use hemopt_core::ode::{Dopri5, Integrator, Rosenbrock, RosenbrockMethod, System, Tolerances};
 use num_complex::Complex64 as C;
 use proptest::prelude::*;
 use proptest::test_runner::RngSeed;
@@ -56,6 +56,28 @@ impl System<f64, 9> for Powered {
         d[7] = self.0.hem.upper_force(&s, x, v) * v;
         d[8] = self.0.hem.transmitted_force(&s, x, v) * v;
     }
+
+    fn jacobian(&self, t: f64, y: &[f64; 9], j: &mut [[f64; 9]; 9], dt: &mut [f64; 9]) -> bool {
+        let (x, v) = self.0.input(t);
+        let a = -self.0.amplitude * self.0.omega * self.0.omega * (self.0.omega * t).sin();
+        let mut s = [0.0; HEM_STATES];
+        s.copy_from_slice(&y[..HEM_STATES]);
+        let mut ds = [0.0; HEM_STATES];
+        let p = self.0.hem.fluid_derivatives_and_partials(&s, v, &mut ds);
+        *j = [[0.0; 9]; 9];
+        for k in 0..HEM_STATES {
+            j[k][..HEM_STATES].copy_from_slice(&p.ds_ds[k]);
+            j[7][k] = p.upper[k] * v;
+            j[8][k] = p.transmitted[k] * v;
+            dt[k] = p.ds_dv[k] * a;
+        }
+        // d/dt of F(s, x(t), v(t))·v(t) at fixed s: (K_r v + C_r a) v + F a
+        let raw = self.0.hem.raw();
+        let rubber_rate = raw.k_r * v + raw.c_r * a;
+        dt[7] = rubber_rate * v + self.0.hem.upper_force(&s, x, v) * a;
+        dt[8] = rubber_rate * v + self.0.hem.transmitted_force(&s, x, v) * a;
+        true
+    }
 }
 
 /// Work per cycle on the upper end and by the transmitted force, once steady
@@ -83,7 +105,10 @@ fn cycle_work(amplitude: f64, frequency: f64) -> (f64, f64, f64, usize) {
         1e-9 * scale,
     ];
     let period = 1.0 / frequency;
-    let mut integ = Rosenbrock23::adaptive(Tolerances::new(1e-8, atol, 1e-14, period / 16.0));
+    let mut integ = Rosenbrock::adaptive(
+        RosenbrockMethod::Ros23,
+        Tolerances::new(1e-8, atol, 1e-14, period / 16.0).unwrap(),
+    );
     let mut y = [0.0; 9];
     let mut t = 0.0;
     let (mut w_prev, mut steady) = (f64::NAN, 0);
@@ -257,8 +282,8 @@ proptest! {
         let classical = Classical { p: r, amp, w };
         let a = hem.fluid_atol(amp, 1e-10);
         let h_max = (0.05 / f).min(1e-3);
-        let mut i7 = Dopri5::new(Tolerances::new(1e-10, a, 1e-15, h_max));
-        let mut i5 = Dopri5::new(Tolerances::new(1e-10, [a[P_1], a[P_2], a[Q_I], a[Q_D], a[X_D]], 1e-15, h_max));
+        let mut i7 = Dopri5::new(Tolerances::new(1e-10, a, 1e-15, h_max).unwrap());
+        let mut i5 = Dopri5::new(Tolerances::new(1e-10, [a[P_1], a[P_2], a[Q_I], a[Q_D], a[X_D]], 1e-15, h_max).unwrap());
         let (mut y7, mut y5) = ([0.0; HEM_STATES], [0.0; 5]);
         let (mut t7, mut t5) = (0.0, 0.0);
         let (mut worst, mut scale) = (0.0f64, 0.0f64);

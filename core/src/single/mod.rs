@@ -23,6 +23,14 @@ use crate::ode::{Rosenbrock, RosenbrockMethod, StepMode};
 use crate::real::Real;
 use crate::system::{Model, System};
 
+/// The built-in supported mass of model No. 3 (kg): a third of the 139.5 kg engine
+/// (`docs/parameters.md`); the host's `single.mass_kg` default and the firmware's.
+pub const BASELINE_MASS_KG: f64 = 139.5 / 3.0;
+
+/// The built-in fraction of the vertical engine force that drives model No. 3 (one
+/// mount of three); the host's `single.force_fraction` default and the firmware's.
+pub const BASELINE_FORCE_FRACTION: f64 = 1.0 / 3.0;
+
 /// Number of states of model No. 3.
 pub const SINGLE_STATES: usize = 2 + HEM_STATES;
 

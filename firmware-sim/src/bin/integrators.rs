@@ -3,13 +3,13 @@
 //! step of each, from the same state. Accuracy against the host reference is the
 //! cross-check test's part (`docs/embedded.md` has both).
 //!
-//! - `ecu`: `hemopt_core::ecu::EcuStepper` on `EcuModel` (the mount loop's);
-//! - `ros23_analytic`: `Rosenbrock23::fixed` on `EcuModel` (analytic Jacobian,
-//!   dense 9×9 LU every step);
-//! - `ros23_fd`: `Rosenbrock23::fixed` on the core's `SingleMount` (Jacobian by
-//!   differences, `libm` sine and cosine);
-//! - `rk4`: `Rk4` on `EcuModel` at 0.5 µs, the largest step that is stable and
-//!   accurate over the design box; `rk4_core`: the same on `SingleMount`.
+//! - `ecu`: `hemopt_core::single::ecu_integrator` (fixed-step Rosenbrock 2(3)
+//!   through model No. 3's structured solve; the mount loop's);
+//! - `ros23_dense`: the same method through a dense 9×9 LU of the analytic
+//!   Jacobian every step;
+//! - `rodas4_dense`: fixed-step Rodas4 through the dense LU, at twice the step;
+//! - `rk4`: `Rk4` at 0.5 µs, the largest step that is stable and accurate over
+//!   the design box.
 
 #![cfg_attr(target_os = "none", no_std, no_main)]
 
@@ -19,8 +19,9 @@ fn main() {}
 #[cfg(target_os = "none")]
 mod fw {
     use cortex_m_rt::entry;
-    use hemopt_core::ecu::{self, EcuStepper};
-    use hemopt_core::ode::{Integrator, Rk4, Rosenbrock23, System};
+    use hemopt_core::objective::simulate_sampled;
+    use hemopt_core::ode::{Integrator, Rk4, Rosenbrock, RosenbrockMethod};
+    use hemopt_core::single::SingleMount;
     use hemopt_core::single::SINGLE_STATES;
     use hemopt_core::OdeError;
     use hemopt_firmware_sim::clock::Clock;
@@ -52,63 +53,43 @@ mod fw {
     fn benches(clock: &Clock, cal: &Calibration) -> Result<(), CaseError> {
         let ratios = [1.0f32; 5];
         let case = setup::run_up_case::<f32>(setup::RUN_UP)?;
-        let ecu_model = setup::model(&ratios, &case)?;
-        let core_model = *ecu_model.single();
+        let m = setup::model(&ratios, &case)?;
         // The stiff state: the end of the run-up on the ECU path.
-        let mut stepper = EcuStepper::new(setup::STEPS_PER_SAMPLE)?;
-        let y0 = ecu::simulate_sampled(&ecu_model, &mut stepper, &case.window, |_, _| {})?;
-        let t0 = case.window.t_end;
+        let y0 = simulate_sampled(&m, &mut setup::integrator(), &case.window, |_, _| {})?;
+        let t0 = case.window.t_end();
         let h = setup::step_s() as f32;
-        let dt = 1.0 / case.window.sample_rate_hz;
-        {
-            let mut st = EcuStepper::new(setup::STEPS_PER_SAMPLE)?;
-            let (mut t, mut y) = (t0, y0);
-            let c0 = clock.now();
-            let mut r = Ok(());
-            for k in 1..=20u16 {
-                let t_next = t0 + f32::from(k) * dt;
-                r = r.and_then(|()| st.advance(&ecu_model, &mut t, &mut y, t_next));
-            }
-            line(cal, "ecu", h, st.stats().steps, clock.now() - c0, &r);
-        }
-        let fixed = Rosenbrock23::<f32, SINGLE_STATES>::fixed(h);
+        let dt = 1.0 / case.window.sample_rate_hz();
         run(
             clock,
             cal,
-            "ros23_analytic",
-            &ecu_model,
-            fixed,
-            (t0, 10.0 * dt),
+            "ecu",
+            &m,
+            setup::integrator(),
+            (t0, 20.0 * dt),
             y0,
             h,
         );
+        let dense = |method, h| Rosenbrock::<f32, SINGLE_STATES>::fixed(method, h);
+        let ros23 = dense(RosenbrockMethod::Ros23, h);
+        run(clock, cal, "ros23_dense", &m, ros23, (t0, 10.0 * dt), y0, h);
+        let rodas4 = dense(RosenbrockMethod::Rodas4, 2.0 * h);
         run(
             clock,
             cal,
-            "ros23_fd",
-            &core_model,
-            fixed,
-            (t0, 2.0 * dt),
+            "rodas4_dense",
+            &m,
+            rodas4,
+            (t0, 10.0 * dt),
             y0,
-            h,
+            2.0 * h,
         );
         run(
             clock,
             cal,
             "rk4",
-            &ecu_model,
+            &m,
             Rk4::new(5e-7),
             (t0, 2.0 * dt),
-            y0,
-            5e-7,
-        );
-        run(
-            clock,
-            cal,
-            "rk4_core",
-            &core_model,
-            Rk4::new(5e-7),
-            (t0, 0.2 * dt),
             y0,
             5e-7,
         );
@@ -116,11 +97,11 @@ mod fw {
     }
 
     #[allow(clippy::too_many_arguments)]
-    fn run<S: System<f32, SINGLE_STATES>, I: Integrator<f32, SINGLE_STATES>>(
+    fn run<I: Integrator<f32, SINGLE_STATES, SingleMount<f32>>>(
         clock: &Clock,
         cal: &Calibration,
         name: &str,
-        sys: &S,
+        sys: &SingleMount<f32>,
         mut integ: I,
         (t0, span): (f32, f32),
         y0: State,

@@ -1,5 +1,5 @@
 //! The mount loop: model No. 3 in `f32` on the ECU path (analytic Jacobian, fixed
-//! 20 µs linearly implicit steps, `hemopt_core::ecu`) under a constant-speed and a
+//! 20 µs linearly implicit steps, `hemopt_core::single::ecu_integrator`) under a constant-speed and a
 //! run-up excitation. Prints its inputs, each case's objective with a decimated
 //! series of the transmitted force and the instructions per integration step, and
 //! the stack high-water mark.
@@ -12,8 +12,8 @@ fn main() {}
 #[cfg(target_os = "none")]
 mod fw {
     use cortex_m_rt::entry;
-    use hemopt_core::ecu::{self, EcuStepper};
-    use hemopt_core::objective::{BandLimitedMeanSquare, Model};
+    use hemopt_core::objective::{simulate_sampled, BandLimitedMeanSquare, Model};
+    use hemopt_core::ode::Work;
     use hemopt_firmware_sim::clock::Clock;
     use hemopt_firmware_sim::report::{self, status, Calibration, Series};
     use hemopt_firmware_sim::setup::{self, Case, CaseError};
@@ -61,11 +61,11 @@ mod fw {
         case: &Case<f32>,
     ) -> Result<(), CaseError> {
         let m = setup::model(ratios, case)?;
-        let mut stepper = EcuStepper::new(setup::STEPS_PER_SAMPLE)?;
+        let mut stepper = setup::integrator::<f32>();
         let mut acc = BandLimitedMeanSquare::new(&case.window);
         let mut series = Series::new(setup::SERIES_EVERY);
         let t0 = clock.now();
-        ecu::simulate_sampled(&m, &mut stepper, &case.window, |t, y| {
+        simulate_sampled(&m, &mut stepper, &case.window, |t, y| {
             let f = m.output(t, y);
             acc.push(t, f);
             series.push(f);

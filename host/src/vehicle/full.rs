@@ -12,13 +12,13 @@
 use hemopt_core::excitation::SpeedProfile;
 use hemopt_core::hem::{DesignRatios, HemParams};
 use hemopt_core::objective::Model;
-use hemopt_core::ode::{System, Tolerances};
+use hemopt_core::ode::System;
 use serde::Serialize;
 
 use super::config::VehicleConfig;
-use super::{
-    design, Dynamics, MountForce, Structure, VehicleError, VehicleRosenbrock, FLUID_STATES, MOUNTS,
-};
+use super::dynamics::{design, Dynamics};
+use super::structure::Structure;
+use super::{MountForce, VehicleError, VehicleSystem, FLUID_STATES, MOUNTS};
 use crate::engine::EngineCoefficients;
 
 /// Mechanical degrees of freedom of model No. 1.
@@ -64,7 +64,6 @@ pub struct FullVehicleSample {
 #[derive(Debug, Clone)]
 pub struct FullVehicleModel {
     dynamics: Dynamics,
-    analytic_jacobian: bool,
 }
 
 impl FullVehicleModel {
@@ -80,24 +79,7 @@ impl FullVehicleModel {
         let st = Structure::full(cfg, k_scale)?;
         Ok(FullVehicleModel {
             dynamics: Dynamics::new(st, fluid, forcing, profile)?,
-            analytic_jacobian: true,
         })
-    }
-
-    /// Use the structured analytic Jacobian (default) or let the integrator form
-    /// it by finite differences.
-    pub fn set_analytic_jacobian(&mut self, on: bool) {
-        self.analytic_jacobian = on;
-    }
-
-    /// A Rosenbrock 2(3) integrator that solves its linear systems through this
-    /// model's block structure (see [`VehicleRosenbrock`]); give its `advance` this
-    /// model.
-    pub fn rosenbrock(
-        &self,
-        tol: Tolerances<f64, FULL_STATES>,
-    ) -> VehicleRosenbrock<'_, FULL_STATES> {
-        VehicleRosenbrock::new(&self.dynamics, tol)
     }
 
     /// The mount fluid after the design ratios.
@@ -170,14 +152,20 @@ impl System<f64, FULL_STATES> for FullVehicleModel {
 
     fn jacobian(
         &self,
-        _t: f64,
+        t: f64,
         y: &[f64; FULL_STATES],
         jac: &mut [[f64; FULL_STATES]; FULL_STATES],
+        dfdt: &mut [f64; FULL_STATES],
     ) -> bool {
-        if self.analytic_jacobian {
-            self.dynamics.jacobian(y, jac);
-        }
-        self.analytic_jacobian
+        self.dynamics.jacobian(y, jac);
+        self.dynamics.time_derivative(t, dfdt);
+        true
+    }
+}
+
+impl VehicleSystem for FullVehicleModel {
+    fn dynamics(&self) -> &Dynamics {
+        &self.dynamics
     }
 }
 

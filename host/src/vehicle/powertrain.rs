@@ -11,13 +11,13 @@
 use hemopt_core::excitation::SpeedProfile;
 use hemopt_core::hem::{DesignRatios, HemParams};
 use hemopt_core::objective::Model;
-use hemopt_core::ode::{System, Tolerances};
+use hemopt_core::ode::System;
 use serde::Serialize;
 
 use super::config::PowertrainConfig;
-use super::{
-    design, Dynamics, MountForce, Structure, VehicleError, VehicleRosenbrock, FLUID_STATES, MOUNTS,
-};
+use super::dynamics::{design, Dynamics};
+use super::structure::Structure;
+use super::{MountForce, VehicleError, VehicleSystem, FLUID_STATES, MOUNTS};
 use crate::engine::EngineCoefficients;
 
 /// Mechanical degrees of freedom of model No. 2.
@@ -56,7 +56,6 @@ pub struct PowertrainSample {
 #[derive(Debug, Clone)]
 pub struct PowertrainModel {
     dynamics: Dynamics,
-    analytic_jacobian: bool,
 }
 
 impl PowertrainModel {
@@ -75,24 +74,7 @@ impl PowertrainModel {
         let st = Structure::powertrain(cfg, k_scale)?;
         Ok(PowertrainModel {
             dynamics: Dynamics::new(st, fluid, forcing, profile)?,
-            analytic_jacobian: true,
         })
-    }
-
-    /// Use the structured analytic Jacobian (default) or let the integrator form
-    /// it by finite differences.
-    pub fn set_analytic_jacobian(&mut self, on: bool) {
-        self.analytic_jacobian = on;
-    }
-
-    /// A Rosenbrock 2(3) integrator that solves its linear systems through this
-    /// model's block structure (see [`VehicleRosenbrock`]); give its `advance` this
-    /// model.
-    pub fn rosenbrock(
-        &self,
-        tol: Tolerances<f64, POWERTRAIN_STATES>,
-    ) -> VehicleRosenbrock<'_, POWERTRAIN_STATES> {
-        VehicleRosenbrock::new(&self.dynamics, tol)
     }
 
     /// The mount fluid after the design ratios.
@@ -164,14 +146,20 @@ impl System<f64, POWERTRAIN_STATES> for PowertrainModel {
 
     fn jacobian(
         &self,
-        _t: f64,
+        t: f64,
         y: &[f64; POWERTRAIN_STATES],
         jac: &mut [[f64; POWERTRAIN_STATES]; POWERTRAIN_STATES],
+        dfdt: &mut [f64; POWERTRAIN_STATES],
     ) -> bool {
-        if self.analytic_jacobian {
-            self.dynamics.jacobian(y, jac);
-        }
-        self.analytic_jacobian
+        self.dynamics.jacobian(y, jac);
+        self.dynamics.time_derivative(t, dfdt);
+        true
+    }
+}
+
+impl VehicleSystem for PowertrainModel {
+    fn dynamics(&self) -> &Dynamics {
+        &self.dynamics
     }
 }
 

@@ -1,15 +1,32 @@
-//! One place that turns a configuration, a model number and a design into an
-//! objective value: what `objective`, `optimize` and `reproduce` all call.
+//! The model registry: the one place that turns a configuration, a model number
+//! and a design into a runnable model with its integrator — what `objective`,
+//! `simulate`, `optimize`, the studies and `reproduce` all call.
+//!
+//! - [`ModelKind`]: the paper's three models; every dispatch over them is an
+//!   exhaustive `match` in this module;
+//! - [`visit_model`]: build a model and hand it, with the configured integrator
+//!   ([`integrator`]), to a [`ModelVisitor`] (the models' state sizes differ, so
+//!   work on them is written once, generic over the size);
+//! - [`evaluate`]: the objective of a design;
+//! - [`series`]: time series of any model, streamed row by row.
+
+pub mod integrator;
+pub mod series;
 
 use hemopt_core::excitation::{OrderCoeffs, SpeedProfile};
 use hemopt_core::hem::{DesignRatios, HemParams, N_DESIGN};
 use hemopt_core::objective::{band_limited_mean_square, simulate_sampled, Model, Window};
-use hemopt_core::ode::{Dopri5, Integrator, Rk4, Rosenbrock23, Stats, Tolerances};
-use hemopt_core::single::{SingleMount, SINGLE_STATES, SINGLE_STATE_NAMES};
+use hemopt_core::ode::{Integrator, Stats};
+use hemopt_core::single::{SingleMount, SingleSolve, SINGLE_STATES, SINGLE_STATE_NAMES};
 use serde::Serialize;
 
-use crate::config::{Config, Method};
+pub use integrator::AnyIntegrator;
+
+use crate::config::Config;
 use crate::error::HemoptError;
+use crate::vehicle::full::{FullVehicleModel, FULL_STATES, FULL_STATE_NAMES};
+use crate::vehicle::powertrain::{PowertrainModel, POWERTRAIN_STATES, POWERTRAIN_STATE_NAMES};
+use crate::vehicle::VehicleSolve;
 
 /// The three models of the paper.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -47,7 +64,16 @@ impl ModelKind {
     pub fn objective_signal(self) -> &'static str {
         match self {
             ModelKind::Full => "driver-seat vertical acceleration (m/s^2)",
-            _ => "vertical force transmitted to the ground (N)",
+            ModelKind::Powertrain | ModelKind::Single => {
+                "vertical force transmitted to the ground (N)"
+            }
+        }
+    }
+    /// The unit of the objective (a mean square of the signal).
+    pub fn objective_unit(self) -> &'static str {
+        match self {
+            ModelKind::Full => "(m/s^2)^2",
+            ModelKind::Powertrain | ModelKind::Single => "N^2",
         }
     }
 }
@@ -86,62 +112,8 @@ pub struct Evaluation {
     pub stats: Stats,
 }
 
-/// The configured integrator, whichever it is.
-#[derive(Debug, Clone, Copy)]
-pub enum AnyIntegrator<const N: usize> {
-    /// Rosenbrock 2(3).
-    Rosenbrock23(Rosenbrock23<f64, N>),
-    /// Dormand–Prince 5(4).
-    Dopri5(Dopri5<f64, N>),
-    /// RK4.
-    Rk4(Rk4<f64>),
-}
-
-impl<const N: usize> AnyIntegrator<N> {
-    /// The integrator `cfg` asks for, with absolute tolerances `atol`.
-    pub fn from_config(cfg: &Config, atol: [f64; N]) -> Self {
-        let ic = &cfg.integrator;
-        let tol = Tolerances::new(ic.rtol, atol, 1e-14, ic.h_max_s);
-        match ic.method {
-            Method::Rosenbrock23 => AnyIntegrator::Rosenbrock23(Rosenbrock23::adaptive(tol)),
-            Method::Dopri5 => AnyIntegrator::Dopri5(Dopri5::new(tol)),
-            Method::Rk4 => AnyIntegrator::Rk4(Rk4::new(ic.rk4_step_s)),
-        }
-    }
-}
-
-impl<const N: usize> Integrator<f64, N> for AnyIntegrator<N> {
-    fn advance<S: hemopt_core::ode::System<f64, N>>(
-        &mut self,
-        sys: &S,
-        t: &mut f64,
-        y: &mut [f64; N],
-        t_end: f64,
-    ) -> Result<(), hemopt_core::OdeError> {
-        match self {
-            AnyIntegrator::Rosenbrock23(i) => i.advance(sys, t, y, t_end),
-            AnyIntegrator::Dopri5(i) => i.advance(sys, t, y, t_end),
-            AnyIntegrator::Rk4(i) => i.advance(sys, t, y, t_end),
-        }
-    }
-    fn stats(&self) -> Stats {
-        match self {
-            AnyIntegrator::Rosenbrock23(i) => i.stats(),
-            AnyIntegrator::Dopri5(i) => Integrator::<f64, N>::stats(i),
-            AnyIntegrator::Rk4(i) => Integrator::<f64, N>::stats(i),
-        }
-    }
-    fn reset(&mut self) {
-        match self {
-            AnyIntegrator::Rosenbrock23(i) => i.reset(),
-            AnyIntegrator::Dopri5(i) => Integrator::<f64, N>::reset(i),
-            AnyIntegrator::Rk4(i) => Integrator::<f64, N>::reset(i),
-        }
-    }
-}
-
 /// Run `model` with `integ`, sampling `window`.
-pub fn run_objective<M: Model<f64, N>, I: Integrator<f64, N>, const N: usize>(
+pub fn run_objective<M: Model<f64, N>, I: Integrator<f64, N, M>, const N: usize>(
     model: &M,
     mut integ: I,
     window: &Window<f64>,
@@ -153,7 +125,7 @@ pub fn run_objective<M: Model<f64, N>, I: Integrator<f64, N>, const N: usize>(
     if !objective.is_finite() {
         return Err(HemoptError::sim(
             hemopt_core::OdeError::NonFinite {
-                t: window.t_end,
+                t: window.t_end(),
                 index: 0,
             },
             names,
@@ -169,7 +141,7 @@ pub fn run_objective<M: Model<f64, N>, I: Integrator<f64, N>, const N: usize>(
 /// Integrate `model` with `integ` and hand every sample to `f`.
 pub fn run_samples<
     M: Model<f64, N>,
-    I: Integrator<f64, N>,
+    I: Integrator<f64, N, M>,
     F: FnMut(f64, &[f64; N]),
     const N: usize,
 >(
@@ -185,7 +157,7 @@ pub fn run_samples<
 
 /// The vertical engine force of eq. (11) (paper x axis, upward).
 pub fn vertical_engine_force(cfg: &Config) -> OrderCoeffs<f64> {
-    crate::wiring::vertical_engine_force(cfg)
+    cfg.engine.coefficients().vertical_force()
 }
 
 /// The reference stroke for absolute tolerances (m).
@@ -201,13 +173,45 @@ pub fn single_model(
     Ok(cfg.single_model(hem, profile, &vertical_engine_force(cfg))?)
 }
 
+/// Model No. 2 for `design` over `profile`.
+pub fn powertrain_model(
+    cfg: &Config,
+    design: &DesignRatios<f64>,
+    profile: SpeedProfile<f64>,
+) -> Result<PowertrainModel, HemoptError> {
+    PowertrainModel::new(
+        &cfg.vehicle.powertrain,
+        &cfg.hem.params()?,
+        design,
+        cfg.engine.coefficients(),
+        profile,
+    )
+    .map_err(HemoptError::Vehicle)
+}
+
+/// Model No. 1 for `design` over `profile`.
+pub fn full_model(
+    cfg: &Config,
+    design: &DesignRatios<f64>,
+    profile: SpeedProfile<f64>,
+) -> Result<FullVehicleModel, HemoptError> {
+    FullVehicleModel::new(
+        &cfg.vehicle,
+        &cfg.hem.params()?,
+        design,
+        cfg.engine.coefficients(),
+        profile,
+    )
+    .map_err(HemoptError::Vehicle)
+}
+
 /// Something to do with a model whatever its state size: the way to be generic
 /// over the three models, whose state arrays have different lengths.
 pub trait ModelVisitor {
     /// The result.
     type Out;
     /// Work on `model` with the integrator the configuration asks for, fresh.
-    fn visit<M: Model<f64, N> + Sync, I: Integrator<f64, N>, const N: usize>(
+    fn visit<M: Model<f64, N> + Sync, I: Integrator<f64, N, M>, const N: usize>(
         self,
         model: &M,
         integ: I,
@@ -215,7 +219,8 @@ pub trait ModelVisitor {
     ) -> Result<Self::Out, HemoptError>;
 }
 
-/// Build model `kind` for `design` over `profile` and hand it to `v`.
+/// Build model `kind` for `design` over `profile` and hand it, with the configured
+/// integrator, to `v`.
 pub fn visit_model<V: ModelVisitor>(
     cfg: &Config,
     kind: ModelKind,
@@ -223,15 +228,29 @@ pub fn visit_model<V: ModelVisitor>(
     profile: SpeedProfile<f64>,
     v: V,
 ) -> Result<V::Out, HemoptError> {
+    let frac = cfg.integrator.atol_frac;
     match kind {
         ModelKind::Single => {
             let m = single_model(cfg, design, profile)?;
-            let atol = m.atol(X_REF, cfg.integrator.atol_frac);
-            let integ = AnyIntegrator::<SINGLE_STATES>::from_config(cfg, atol);
+            let integ = AnyIntegrator::<SINGLE_STATES, SingleSolve<f64>>::from_config(
+                cfg,
+                m.atol(X_REF, frac),
+            )?;
             v.visit(&m, integ, &SINGLE_STATE_NAMES)
         }
-        ModelKind::Powertrain | ModelKind::Full => {
-            crate::wiring::visit_vehicle(cfg, kind, design, profile, v)
+        ModelKind::Powertrain => {
+            let m = powertrain_model(cfg, design, profile)?;
+            let integ = AnyIntegrator::<POWERTRAIN_STATES, VehicleSolve>::from_config(
+                cfg,
+                m.atol(X_REF, frac),
+            )?;
+            v.visit(&m, integ, &POWERTRAIN_STATE_NAMES)
+        }
+        ModelKind::Full => {
+            let m = full_model(cfg, design, profile)?;
+            let integ =
+                AnyIntegrator::<FULL_STATES, VehicleSolve>::from_config(cfg, m.atol(X_REF, frac))?;
+            v.visit(&m, integ, &FULL_STATE_NAMES)
         }
     }
 }
@@ -242,7 +261,7 @@ struct ObjectiveVisitor {
 
 impl ModelVisitor for ObjectiveVisitor {
     type Out = Evaluation;
-    fn visit<M: Model<f64, N> + Sync, I: Integrator<f64, N>, const N: usize>(
+    fn visit<M: Model<f64, N> + Sync, I: Integrator<f64, N, M>, const N: usize>(
         self,
         model: &M,
         integ: I,
