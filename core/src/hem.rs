@@ -49,7 +49,8 @@ pub struct FluidPartials<R: Real> {
     pub ds_dv: [R; HEM_STATES],
     /// `∂F_u/∂s` of eq. (9).
     pub upper: [R; HEM_STATES],
-    /// `∂F_T/∂s` of eq. (7).
+    /// `∂F_T/∂s` of eq. (7), filled by
+    /// [`HemParams::transmitted_force_partials`] where a model needs it.
     pub transmitted: [R; HEM_STATES],
 }
 
@@ -333,7 +334,10 @@ impl<R: Real> HemParams<R> {
     }
 
     /// Time derivatives of the fluid state, eqs. (1)–(6), and their analytic partial
-    /// derivatives ([`FluidPartials`], with those of the forces of eqs. (7) and (9)).
+    /// derivatives ([`FluidPartials`], with those of the force of eq. (9); the
+    /// `transmitted` partials of eq. (7) stay zero: they cost two arc tangents that
+    /// a model whose Jacobian does not hold `F_T` should not pay, see
+    /// [`transmitted_force_partials`](Self::transmitted_force_partials)).
     pub fn fluid_derivatives_and_partials(
         &self,
         s: &[R; HEM_STATES],
@@ -444,20 +448,28 @@ impl<R: Real> HemParams<R> {
             if p.bell {
                 j.upper[P_B] = a_bp;
             }
-            // (7) F_T = (A_m − A_d-fnc)(P_1 − P_2) + A_m P_2 + A_d R_d(Q_d) Q_d − (A_m − A_p) P_b
-            let (a_fnc, da_ddp, da_dx) = self.a_d_fnc_and_partials(s);
-            let dp = p_1 - p_2;
-            j.transmitted[P_1] = p.a_m - a_fnc - dp * da_ddp;
-            j.transmitted[P_2] = a_fnc + dp * da_ddp;
-            j.transmitted[X_D] = -dp * da_dx;
-            if moving {
-                j.transmitted[Q_D] = p.a_d * (p.r_d + two * p.r_d_turb * q_d.abs());
-            }
-            if p.bell {
-                j.transmitted[P_B] = -(p.a_m - p.a_p);
-            }
         }
         [dp_b, dp_1, dp_2, dq_b, dq_i, dq_d, dx_d]
+    }
+
+    /// `∂F_T/∂s` of the fluid part of eq. (7):
+    /// `F_T = (A_m − A_d-fnc)(P_1 − P_2) + A_m P_2 + A_d R_d(Q_d) Q_d − (A_m − A_p) P_b`.
+    pub fn transmitted_force_partials(&self, s: &[R; HEM_STATES]) -> [R; HEM_STATES] {
+        let p = &self.raw;
+        let [_, p_1, p_2, _, _, q_d, _] = *s;
+        let (a_fnc, da_ddp, da_dx) = self.a_d_fnc_and_partials(s);
+        let dp = p_1 - p_2;
+        let mut t = [R::ZERO; HEM_STATES];
+        t[P_1] = p.a_m - a_fnc - dp * da_ddp;
+        t[P_2] = a_fnc + dp * da_ddp;
+        t[X_D] = -dp * da_dx;
+        if p.decoupler != Decoupler::Locked {
+            t[Q_D] = p.a_d * (p.r_d + R::of(2.0) * p.r_d_turb * q_d.abs());
+        }
+        if p.bell {
+            t[P_B] = -(p.a_m - p.a_p);
+        }
+        t
     }
 
     /// Rubber force `C_r ẋ_e + K_r x_e` (N), common to eqs. (7) and (9).

@@ -2,8 +2,9 @@
 //! during the default run-up, through the production path (`models::evaluate`):
 //! objective error against a tight reference (Rodas4, rtol = atol_frac = 1e-9)
 //! versus CPU time of the evaluating thread, right-hand sides and steps; and the
-//! start-transient bias of the objective (settle 0.5 s against 3 s, with and
-//! without the fade-in of the forcing).
+//! start-transient bias of the objective: settle 0.5 s against 2.0 s (25
+//! revolutions later at 1000 rpm, so the ramp starts at the same crank angle), with
+//! and without a fade-in of the forcing, and the default settle against 2.0 s.
 //!
 //! `cargo run --release -p hemopt --example work_precision [-- MODEL …]`
 //! (default: 3 2 1). The tables in `docs/performance.md` come from it.
@@ -88,18 +89,20 @@ fn main() {
                 }
             }
         }
-        // Start transient: the same run-up after 0.5 s and after 3 s at the start
-        // speed, tight tolerances, with and without the fade-in.
-        println!("\n| fade-in (s) | J, settle 0.5 s | J, settle 3 s | start-transient bias |");
-        println!("|---|---|---|---|");
-        for fade in [0.0, Config::default().run_up.fade_in_s] {
+        // Start transient: the same run-up after a short settle and after 2 s at the
+        // start speed (same crank angle at the ramp), tight tolerances.
+        println!("\n| settle (s) | fade-in (s) | J | J, settle 2 s | start-transient bias |");
+        println!("|---|---|---|---|---|");
+        let default_settle = Config::default().run_up.t_settle_s;
+        for (settle, fade) in [(0.5, 0.0), (0.5, 0.25), (default_settle, 0.0)] {
             let mut c = with(Method::Rodas4, 1e-7, 5e-4);
             c.run_up.fade_in_s = fade;
+            c.run_up.t_settle_s = settle;
             let (short, _) = eval(&c, kind);
-            c.run_up.t_settle_s = 3.0;
+            c.run_up.t_settle_s = 2.0;
             let (long, _) = eval(&c, kind);
             println!(
-                "| {fade} | {:.6e} | {:.6e} | {:.2e} |",
+                "| {settle} | {fade} | {:.6e} | {:.6e} | {:.2e} |",
                 short.objective,
                 long.objective,
                 (short.objective - long.objective) / long.objective

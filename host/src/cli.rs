@@ -370,7 +370,7 @@ fn objective(cfg: &Config, a: &ObjectiveArgs, json_out: bool) -> Result<(), Hemo
         (e, e)
     } else {
         let (r0, r1) = rayon::join(
-            || models::evaluate(cfg, kind, &base),
+            || models::baseline::baseline(cfg, kind),
             || models::evaluate(cfg, kind, &design),
         );
         (r0?, r1?)

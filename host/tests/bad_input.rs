@@ -476,7 +476,7 @@ fn cases() -> Vec<Case> {
             "run-up shorter than one sample",
             "[run_up]\nt_ramp_s = 1e-5\n",
             "run_up.t_settle_s",
-            "0.5",
+            "1.46",
         ),
         toml(
             "cut-off above 0.45 of the sample rate",

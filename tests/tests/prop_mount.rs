@@ -63,7 +63,8 @@ impl System<f64, 9> for Powered {
         let mut s = [0.0; HEM_STATES];
         s.copy_from_slice(&y[..HEM_STATES]);
         let mut ds = [0.0; HEM_STATES];
-        let p = self.0.hem.fluid_derivatives_and_partials(&s, v, &mut ds);
+        let mut p = self.0.hem.fluid_derivatives_and_partials(&s, v, &mut ds);
+        p.transmitted = self.0.hem.transmitted_force_partials(&s);
         *j = [[0.0; 9]; 9];
         for k in 0..HEM_STATES {
             j[k][..HEM_STATES].copy_from_slice(&p.ds_ds[k]);

@@ -170,18 +170,18 @@ where
     let mut yi;
     let mut fi = [R::ZERO; N];
     let mut f_last = None;
-    let rows = u
-        .iter_mut()
-        .zip(tab.a.iter().zip(tab.c.iter()))
-        .zip(tab.alpha.iter().zip(tab.gamma_i.iter()));
-    // The stage vectors done so far, for the sums over j < i (copies of `u_j`).
-    let mut done = [[R::ZERO; N]; MAX_STAGES];
-    for (i, ((ui, (a, c)), (&alpha, &gi))) in rows.enumerate().take(n_stages) {
+    for i in 0..n_stages.min(MAX_STAGES) {
+        let (done, rest) = u.split_at_mut(i);
+        let (Some(ui), Some(a), Some(c)) = (rest.first_mut(), tab.a.get(i), tab.c.get(i)) else {
+            break;
+        };
+        let alpha = tab.alpha.get(i).copied().unwrap_or(R::ZERO);
+        let gi = tab.gamma_i.get(i).copied().unwrap_or(R::ZERO);
         let f = if i == 0 {
             f0
         } else {
             yi = *y0;
-            for (uj, &aij) in done.iter().zip(a.iter()).take(i) {
+            for (uj, &aij) in done.iter().zip(a.iter()) {
                 if aij != R::ZERO {
                     for (o, &v) in yi.iter_mut().zip(uj.iter()) {
                         *o += aij * v;
@@ -195,7 +195,7 @@ where
         for ((o, &fk), &tk) in ui.iter_mut().zip(f.iter()).zip(dfdt.iter()) {
             *o = fk + gi * h * tk;
         }
-        for (uj, &cij) in done.iter().zip(c.iter()).take(i) {
+        for (uj, &cij) in done.iter().zip(c.iter()) {
             if cij != R::ZERO {
                 let w = cij * inv_h;
                 for (o, &v) in ui.iter_mut().zip(uj.iter()) {
@@ -207,9 +207,6 @@ where
             *o *= hg;
         }
         solver.solve(sys, ui);
-        if let Some(slot) = done.get_mut(i) {
-            *slot = *ui;
-        }
         if tab.fsal && i + 1 == tab.stages {
             f_last = Some(fi);
         }

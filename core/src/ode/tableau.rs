@@ -83,53 +83,63 @@ struct Published {
     q: u8,
 }
 
-fn ros23() -> Published {
-    let s2 = core::f64::consts::SQRT_2;
-    let d = 1.0 / (2.0 + s2);
-    let e32 = 6.0 + s2;
-    let z = [0.0; MAX_STAGES];
-    let mut a = [z; MAX_STAGES];
-    let mut c = [z; MAX_STAGES];
-    a[1][0] = 1.0 / (2.0 * d);
-    a[2][0] = 1.0 / d;
-    a[2][1] = 1.0 / d;
-    c[1][0] = -1.0 / d;
-    c[2][0] = -2.0 / d;
-    c[2][1] = -e32 / d;
-    Published {
-        stages: 3,
-        main_stages: 2,
-        gamma: d,
-        alpha: [0.0, 0.5, 1.0, 0.0, 0.0, 0.0],
-        gamma_i: [d, 0.0, -d, 0.0, 0.0, 0.0],
-        a,
-        c,
-        m: [1.0 / d, 1.0 / d, 0.0, 0.0, 0.0, 0.0],
-        e: [
-            1.0 / (6.0 * d),
-            (e32 - 2.0) / (6.0 * d),
-            1.0 / (6.0 * d),
-            0.0,
-            0.0,
-            0.0,
-        ],
-        d2: [0.0, -1.0 / (d * (1.0 - 2.0 * d)), 0.0, 0.0, 0.0, 0.0],
-        d3: z,
-        fsal: true,
-        q: 3,
-    }
-}
+/// `d = 1/(2 + √2)` of Ros23.
+const D: f64 = 1.0 / (2.0 + core::f64::consts::SQRT_2);
+/// `e32 = 6 + √2` of Ros23.
+const E32: f64 = 6.0 + core::f64::consts::SQRT_2;
 
-fn rodas4() -> Published {
-    let z = [0.0; MAX_STAGES];
-    let (a51, a52, a53, a54) = (
-        1.221_224_509_226_641,
-        6.019_134_481_288_629,
-        12.537_083_329_320_87,
-        -0.687_886_036_105_895,
-    );
-    let a = [
-        z,
+/// Ros23 (constants evaluated at compile time: no `f64` arithmetic on a target).
+const ROS23: Published = Published {
+    stages: 3,
+    main_stages: 2,
+    gamma: D,
+    alpha: [0.0, 0.5, 1.0, 0.0, 0.0, 0.0],
+    gamma_i: [D, 0.0, -D, 0.0, 0.0, 0.0],
+    a: [
+        [0.0; MAX_STAGES],
+        [1.0 / (2.0 * D), 0.0, 0.0, 0.0, 0.0, 0.0],
+        [1.0 / D, 1.0 / D, 0.0, 0.0, 0.0, 0.0],
+        [0.0; MAX_STAGES],
+        [0.0; MAX_STAGES],
+        [0.0; MAX_STAGES],
+    ],
+    c: [
+        [0.0; MAX_STAGES],
+        [-1.0 / D, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [-2.0 / D, -E32 / D, 0.0, 0.0, 0.0, 0.0],
+        [0.0; MAX_STAGES],
+        [0.0; MAX_STAGES],
+        [0.0; MAX_STAGES],
+    ],
+    m: [1.0 / D, 1.0 / D, 0.0, 0.0, 0.0, 0.0],
+    e: [
+        1.0 / (6.0 * D),
+        (E32 - 2.0) / (6.0 * D),
+        1.0 / (6.0 * D),
+        0.0,
+        0.0,
+        0.0,
+    ],
+    d2: [0.0, -1.0 / (D * (1.0 - 2.0 * D)), 0.0, 0.0, 0.0, 0.0],
+    d3: [0.0; MAX_STAGES],
+    fsal: true,
+    q: 3,
+};
+
+const A51: f64 = 1.221_224_509_226_641;
+const A52: f64 = 6.019_134_481_288_629;
+const A53: f64 = 12.537_083_329_320_87;
+const A54: f64 = -0.687_886_036_105_895;
+
+/// Rodas4.
+const RODAS4: Published = Published {
+    stages: 6,
+    main_stages: 6,
+    gamma: 0.25,
+    alpha: [0.0, 0.386, 0.21, 0.63, 1.0, 1.0],
+    gamma_i: [0.25, -0.1043, 0.1035, -0.036_200_000_000_000_23, 0.0, 0.0],
+    a: [
+        [0.0; MAX_STAGES],
         [1.544, 0.0, 0.0, 0.0, 0.0, 0.0],
         [
             0.946_678_528_081_582_6,
@@ -147,11 +157,11 @@ fn rodas4() -> Published {
             0.0,
             0.0,
         ],
-        [a51, a52, a53, a54, 0.0, 0.0],
-        [a51, a52, a53, a54, 1.0, 0.0],
-    ];
-    let c = [
-        z,
+        [A51, A52, A53, A54, 0.0, 0.0],
+        [A51, A52, A53, A54, 1.0, 0.0],
+    ],
+    c: [
+        [0.0; MAX_STAGES],
         [-5.6688, 0.0, 0.0, 0.0, 0.0, 0.0],
         [
             -2.430_093_356_833_875,
@@ -185,37 +195,28 @@ fn rodas4() -> Published {
             -6.058_818_238_834_054,
             0.0,
         ],
-    ];
-    Published {
-        stages: 6,
-        main_stages: 6,
-        gamma: 0.25,
-        alpha: [0.0, 0.386, 0.21, 0.63, 1.0, 1.0],
-        gamma_i: [0.25, -0.1043, 0.1035, -0.036_200_000_000_000_23, 0.0, 0.0],
-        a,
-        c,
-        m: [a51, a52, a53, a54, 1.0, 1.0],
-        e: [0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
-        d2: [
-            10.126_235_083_445_86,
-            -7.487_995_877_610_167,
-            -34.800_918_615_557_47,
-            -7.992_771_707_568_823,
-            1.025_137_723_295_662,
-            0.0,
-        ],
-        d3: [
-            -0.676_280_339_280_125_3,
-            6.087_714_651_680_015,
-            16.430_843_208_924_78,
-            24.767_225_114_183_86,
-            -6.594_389_125_716_872,
-            0.0,
-        ],
-        fsal: false,
-        q: 4,
-    }
-}
+    ],
+    m: [A51, A52, A53, A54, 1.0, 1.0],
+    e: [0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
+    d2: [
+        10.126_235_083_445_86,
+        -7.487_995_877_610_167,
+        -34.800_918_615_557_47,
+        -7.992_771_707_568_823,
+        1.025_137_723_295_662,
+        0.0,
+    ],
+    d3: [
+        -0.676_280_339_280_125_3,
+        6.087_714_651_680_015,
+        16.430_843_208_924_78,
+        24.767_225_114_183_86,
+        -6.594_389_125_716_872,
+        0.0,
+    ],
+    fsal: false,
+    q: 4,
+};
 
 fn conv<R: Real>(v: &[f64; MAX_STAGES]) -> [R; MAX_STAGES] {
     let mut o = [R::ZERO; MAX_STAGES];
@@ -229,8 +230,8 @@ impl<R: Real> Tableau<R> {
     /// The coefficients of `method` in precision `R`.
     pub fn of(method: RosenbrockMethod) -> Self {
         let p = match method {
-            RosenbrockMethod::Ros23 => ros23(),
-            RosenbrockMethod::Rodas4 => rodas4(),
+            RosenbrockMethod::Ros23 => &ROS23,
+            RosenbrockMethod::Rodas4 => &RODAS4,
         };
         let mut a = [[R::ZERO; MAX_STAGES]; MAX_STAGES];
         let mut c = [[R::ZERO; MAX_STAGES]; MAX_STAGES];
@@ -266,12 +267,12 @@ mod tests {
     /// orders themselves are measured in `tests/integrators.rs`).
     #[test]
     fn stage_arguments_of_the_stiffly_accurate_and_fsal_stages_are_the_solution() {
-        let r = ros23();
+        let r = &ROS23;
         // Third stage of ode23s at y₁ = y + Σ m u.
         for j in 0..2 {
             assert!((r.a[2][j] - r.m[j]).abs() < 1e-15);
         }
-        let p = rodas4();
+        let p = &RODAS4;
         // Rodas4: the sixth stage at the embedded solution, y₁ = that + u₆.
         for j in 0..5 {
             assert!((p.a[5][j] - p.m[j]).abs() < 1e-15);

@@ -7,9 +7,11 @@
 //! - [`visit_model`]: build a model and hand it, with the configured integrator
 //!   ([`integrator`]), to a [`ModelVisitor`] (the models' state sizes differ, so
 //!   work on them is written once, generic over the size);
-//! - [`evaluate`]: the objective of a design;
+//! - [`evaluate`]: the objective of a design; [`baseline`]: the baseline's, computed
+//!   once per configuration;
 //! - [`series`]: time series of any model, streamed row by row.
 
+pub mod baseline;
 pub mod integrator;
 pub mod series;
 
