@@ -17,7 +17,8 @@
 //! - [`single`]: model No. 3, a mass on one mount, eq. (10);
 //! - [`objective`]: streaming band-limited mean square and the sampling loop;
 //! - [`dts`]: Directed Tabu Search as an ask/tell state machine with const-capacity
-//!   memories.
+//!   memories; `testfns` (feature `testfns`, off by default): its benchmark
+//!   functions, for the host's benchmark and the tests.
 //!
 //! Data flows one way: parameters → model → integrator → signal → objective →
 //! optimizer. Nothing lower imports anything higher.
@@ -36,6 +37,7 @@ pub mod objective;
 pub mod ode;
 pub mod real;
 pub mod single;
+#[cfg(any(test, feature = "testfns"))]
 pub mod testfns;
 
 pub use error::{OdeError, ParamError};

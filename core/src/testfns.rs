@@ -1,11 +1,15 @@
 //! Classical global-optimization test functions (the benchmark set of Hedar &
 //! Fukushima's DTS paper, §5 of the reference notes).
 //!
+//! Not part of the optimizer: the module exists only with the core's `testfns`
+//! feature (off by default; the host enables it for `dts-bench`) and in the
+//! core's own tests, so the firmware and other users of the core never see it.
+//!
 //! Each function is written once, generic over [`Real`] and over a slice of any
-//! length, so that the same formula serves the f64 benchmark on the host and an
-//! f32 check on the firmware. [`TestFunction`] bundles a function with its box,
-//! its known optimum `f*` and its name; [`by_name`] looks one up by the names of
-//! the `dts-bench` command.
+//! length, so that the same formula serves the f64 benchmark on the host and the
+//! f32 checks of the core's tests. [`TestFunction`] bundles a function with its
+//! box, its known optimum `f*` and its name; [`by_name`] looks one up by the
+//! names of the `dts-bench` command.
 //!
 //! Coordinates are read through iterators and `get` (never `x[i]`) so that a
 //! slice shorter than the function's dimension gives a wrong value, not a panic.
