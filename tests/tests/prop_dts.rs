@@ -30,8 +30,11 @@ fn config(cases: u32, seed: u64) -> ProptestConfig {
 }
 
 const N: usize = 3;
+/// Tabu-list and visited-regions capacities (and used sizes) of [`Small`].
+const TABU: usize = 6;
+const VRL: usize = 5;
 /// Small capacities, so that the lists fill and evict within the budgets drawn.
-type Small = Dts<f64, N, 6, 5, 3>;
+type Small = Dts<f64, N, TABU, VRL, 3>;
 
 /// A random smooth function on the box.
 #[derive(Debug, Clone)]
@@ -118,6 +121,8 @@ fn run(
 ) -> Result<Trace, TestCaseError> {
     let mut cfg = DtsConfig::<f64>::for_dimension(N);
     cfg.budget = budget;
+    cfg.tabu_size = TABU;
+    cfg.vrl_size = VRL;
     let mut dts = Small::with_seed(lo, hi, cfg, seed).unwrap();
     let mut points = Vec::new();
     let mut tabu_full = false;

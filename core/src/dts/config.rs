@@ -3,6 +3,7 @@
 //! coordinates (the box mapped to `[0, 1]^n`, so Δ = 1) except
 //! [`DtsConfig::d_min`], which is in design-variable units.
 
+use super::memory::Size;
 use crate::error::ParamError;
 use crate::real::Real;
 
@@ -54,9 +55,10 @@ pub struct DtsConfig<R: Real> {
     pub main_iterations: u32,
     /// Exploration steps `l_inner` per main iteration.
     pub inner_iterations: u32,
-    /// Tabu-list size used (the capacity `L` when larger).
+    /// Tabu-list size used, at most the capacity `L` (a larger size is rejected).
     pub tabu_size: usize,
-    /// Visited-regions-list size used (the capacity `V` when larger).
+    /// Visited-regions-list size used, at most the capacity `V` (a larger size is
+    /// rejected).
     pub vrl_size: usize,
     /// Tabu Region radius `r_TR`.
     pub r_tabu: R,
@@ -162,8 +164,11 @@ impl<R: Real> DtsConfig<R> {
         }
     }
 
-    /// Check every field.
-    pub(crate) fn validate(&self, n: usize) -> Result<(), ParamError> {
+    /// Check every field; the memory sizes against the capacities `L` and `V`.
+    pub(crate) fn validate<const L: usize, const V: usize>(
+        &self,
+        n: usize,
+    ) -> Result<MemorySizes<L, V>, ParamError> {
         let f = |v: R| v.to_f64();
         ParamError::check("dts.budget", self.budget as f64, 1.0, f64::INFINITY, false)?;
         ParamError::check(
@@ -180,8 +185,10 @@ impl<R: Real> DtsConfig<R> {
             1e9,
             false,
         )?;
-        ParamError::check("dts.tabu_size", self.tabu_size as f64, 1.0, 1e9, false)?;
-        ParamError::check("dts.vrl_size", self.vrl_size as f64, 1.0, 1e9, false)?;
+        let sizes = MemorySizes {
+            tabu: Size::new("dts.tabu_size", self.tabu_size)?,
+            vrl: Size::new("dts.vrl_size", self.vrl_size)?,
+        };
         ParamError::check("dts.r_tabu", f(self.r_tabu), 0.0, 1.0, false)?;
         ParamError::check("dts.r_semi_tabu", f(self.r_semi_tabu), 0.0, 1.0, false)?;
         ParamError::check("dts.vrl_radius", f(self.vrl_radius), 0.0, 1.0, true)?;
@@ -256,6 +263,14 @@ impl<R: Real> DtsConfig<R> {
             ParamError::check("dts.target", f(t), f64::MIN, f64::MAX, false)?;
         }
         ParamError::check("dts.dimension", n as f64, 1.0, 255.0, false)?;
-        Ok(())
+        Ok(sizes)
     }
+}
+
+/// The used sizes of the tabu list (capacity `L`) and the visited regions list
+/// (capacity `V`), as [`DtsConfig::validate`] found them.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct MemorySizes<const L: usize, const V: usize> {
+    pub tabu: Size<L>,
+    pub vrl: Size<V>,
 }

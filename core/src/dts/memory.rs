@@ -6,8 +6,29 @@
 //! Written here rather than with `heapless::HistoryBuf` because neither list
 //! evicts plainly the oldest entry: the tabu list keeps elite points, the
 //! visited regions list drops the least visited region.
+//!
+//! The size a list uses is a [`Size`], which holds `1 ≤ size ≤ capacity` by
+//! construction; a larger size in the configuration is an error, not a clamp.
 
+use crate::error::ParamError;
 use crate::real::Real;
+
+/// The used size of a memory of capacity `CAP`: `1 ≤ size ≤ CAP`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Size<const CAP: usize>(usize);
+
+impl<const CAP: usize> Size<CAP> {
+    /// `size` if `1 ≤ size ≤ CAP`, else an error naming `field` with the
+    /// allowed range `[1, CAP]`.
+    pub fn new(field: &'static str, size: usize) -> Result<Self, ParamError> {
+        ParamError::check(field, size as f64, 1.0, CAP as f64, false)?;
+        Ok(Size(size))
+    }
+
+    pub fn get(self) -> usize {
+        self.0
+    }
+}
 
 /// A point with its objective value (normalised or design coordinates, as the
 /// owner says).
@@ -62,10 +83,10 @@ pub(crate) struct TabuList<R: Real, const N: usize, const L: usize> {
 }
 
 impl<R: Real, const N: usize, const L: usize> TabuList<R, N, L> {
-    pub fn new(size: usize, elite: usize) -> Self {
+    pub fn new(size: Size<L>, elite: usize) -> Self {
         TabuList {
             items: heapless::Vec::new(),
-            size: size.clamp(1, L.max(1)),
+            size: size.get(),
             elite: elite.max(2),
             stamp: 0,
         }
@@ -79,15 +100,17 @@ impl<R: Real, const N: usize, const L: usize> TabuList<R, N, L> {
             stamp: self.stamp,
             used: false,
         };
-        if self.items.len() >= self.size {
-            if let Some(k) = self.victim() {
-                if let Some(slot) = self.items.get_mut(k) {
-                    *slot = entry;
-                }
-            }
+        // Below the used size the entry is appended; a full list (or a refused
+        // push, which hands the entry back) replaces the victim.
+        let rejected = if self.items.len() < self.size {
+            self.items.push(entry).err()
         } else {
-            // Cannot fail: len < size ≤ L.
-            let _ = self.items.push(entry);
+            Some(entry)
+        };
+        if let Some(entry) = rejected {
+            if let Some(slot) = self.victim().and_then(|k| self.items.get_mut(k)) {
+                *slot = entry;
+            }
         }
     }
 
@@ -157,10 +180,10 @@ pub(crate) struct Vrl<R: Real, const N: usize, const V: usize> {
 }
 
 impl<R: Real, const N: usize, const V: usize> Vrl<R, N, V> {
-    pub fn new(size: usize) -> Self {
+    pub fn new(size: Size<V>) -> Self {
         Vrl {
             items: heapless::Vec::new(),
-            size: size.clamp(1, V.max(1)),
+            size: size.get(),
             stamp: 0,
         }
     }
@@ -183,7 +206,13 @@ impl<R: Real, const N: usize, const V: usize> Vrl<R, N, V> {
             phi: 1,
             stamp: self.stamp,
         };
-        if self.items.len() >= self.size {
+        // As in the tabu list: append below the used size, else replace.
+        let rejected = if self.items.len() < self.size {
+            self.items.push(region).err()
+        } else {
+            Some(region)
+        };
+        if let Some(region) = rejected {
             let mut victim: Option<(usize, u32, u32)> = None;
             for (i, r) in self.items.iter().enumerate() {
                 let better = match victim {
@@ -197,8 +226,6 @@ impl<R: Real, const N: usize, const V: usize> Vrl<R, N, V> {
             if let Some(slot) = victim.and_then(|v| self.items.get_mut(v.0)) {
                 *slot = region;
             }
-        } else {
-            let _ = self.items.push(region);
         }
     }
 
@@ -227,26 +254,30 @@ impl<R: Real, const N: usize, const K: usize> Optima<R, N, K> {
     /// Offer `p` (normalised coordinates); `scale` maps normalised differences to
     /// design units.
     pub fn offer(&mut self, p: Point<R, N>, scale: &[R; N], d_min: R) {
-        if K == 0 {
-            return;
-        }
         let near = |q: &Point<R, N>| scaled_dist(&q.x, &p.x, scale) < d_min;
         if self.items.iter().any(|q| near(q) && q.f <= p.f) {
             return;
         }
         self.items.retain(|q| !near(q));
-        if self.items.is_full() {
-            match self.items.last() {
-                Some(last) if last.f > p.f => {
-                    self.items.pop();
-                }
+        // Append `p`; when the list is full (the push hands `p` back), `p`
+        // takes the worst entry's place if it is better, else it is rejected.
+        if let Err(p) = self.items.push(p) {
+            match self.items.last_mut() {
+                Some(last) if last.f > p.f => *last = p,
                 _ => return,
             }
         }
-        let pos = self.items.iter().position(|q| q.f > p.f);
-        let pos = pos.unwrap_or(self.items.len());
-        // Cannot fail: there is room (checked above) and pos ≤ len.
-        let _ = self.items.insert(pos, p);
+        // `p` is last: rotate it to its place among the others (sorted by value).
+        let others = self.items.len().saturating_sub(1);
+        let pos = self
+            .items
+            .iter()
+            .take(others)
+            .position(|q| q.f > p.f)
+            .unwrap_or(others);
+        if let Some(tail) = self.items.get_mut(pos..) {
+            tail.rotate_right(1);
+        }
     }
 }
 
@@ -256,7 +287,7 @@ mod tests {
 
     #[test]
     fn tabu_list_never_exceeds_its_size_and_keeps_the_elite() {
-        let mut tl: TabuList<f64, 1, 8> = TabuList::new(6, 2);
+        let mut tl: TabuList<f64, 1, 8> = TabuList::new(Size::new("tabu", 6).unwrap(), 2);
         // A very good point first, then many worse ones.
         tl.insert([0.5], -100.0);
         for k in 0..50 {
@@ -270,7 +301,7 @@ mod tests {
 
     #[test]
     fn vrl_replaces_the_least_visited_oldest_region() {
-        let mut v: Vrl<f64, 1, 3> = Vrl::new(3);
+        let mut v: Vrl<f64, 1, 3> = Vrl::new(Size::new("vrl", 3).unwrap());
         v.visit(&[0.0], 0.1);
         v.visit(&[0.0], 0.1); // φ = 2
         v.visit(&[0.5], 0.1);

@@ -84,8 +84,8 @@ fn asked_points_never_leave_the_box() {
 #[test]
 fn memories_never_exceed_their_capacity() {
     let mut cfg = DtsConfig::<f64>::for_dimension(3);
-    cfg.tabu_size = 100; // asks for more than the capacity: clamped to L
-    cfg.vrl_size = 100;
+    cfg.tabu_size = 4; // the capacities below: every list fills and evicts
+    cfg.vrl_size = 3;
     cfg.main_iterations = 30;
     let t = testfns::by_name("hartmann3").unwrap();
     let (lo, hi) = bounds::<3>(t);
@@ -331,6 +331,114 @@ fn invalid_boxes_and_parameters_are_rejected() {
             .field,
         "dts.step_max"
     );
+}
+
+#[test]
+fn memory_sizes_above_their_capacity_are_rejected_not_clamped() {
+    type Small = Dts<f64, 3, 4, 3, 2>;
+    let mut cfg = DtsConfig::<f64>::for_dimension(3);
+    cfg.tabu_size = 4;
+    cfg.vrl_size = 3;
+    assert!(Small::with_seed([0.0; 3], [1.0; 3], cfg, 0).is_ok());
+    for (tabu, vrl, field, capacity) in [
+        (5, 3, "dts.tabu_size", 4.0),
+        (100, 3, "dts.tabu_size", 4.0),
+        (4, 4, "dts.vrl_size", 3.0),
+        (4, 1_000_000_000, "dts.vrl_size", 3.0),
+        (0, 3, "dts.tabu_size", 4.0),
+    ] {
+        cfg.tabu_size = tabu;
+        cfg.vrl_size = vrl;
+        let e = Small::with_seed([0.0; 3], [1.0; 3], cfg, 0).unwrap_err();
+        assert_eq!((e.field, e.min, e.max), (field, 1.0, capacity), "{e}");
+    }
+    // The defaults for eight variables ask for a tabu list of 18: more than the
+    // default capacity of 16.
+    let e =
+        Dts::<f64, 8>::with_seed([0.0; 8], [1.0; 8], DtsConfig::for_dimension(8), 0).unwrap_err();
+    assert_eq!((e.field, e.value, e.max), ("dts.tabu_size", 18.0, 16.0));
+}
+
+#[test]
+fn next_batch_gives_the_run_of_the_ask_tell_loop() {
+    for (seed, budget) in [(5u64, 50_000u64), (6, 333), (7, 1)] {
+        let mut cfg = DtsConfig::for_dimension(3);
+        cfg.budget = budget;
+        let t = testfns::by_name("hartmann3").unwrap();
+        let (serial, ps) = run64::<3>("hartmann3", seed, cfg);
+        let (lo, hi) = bounds::<3>(t);
+        // Whole batches told at once, and batches evaluated point by point.
+        for by_point in [false, true] {
+            let mut dts = D64::<3>::with_seed(lo, hi, cfg, seed).unwrap();
+            let mut pb = Vec::new();
+            let termination = loop {
+                match dts.next_batch() {
+                    Next::Batch(b) => {
+                        assert!(!b.is_empty());
+                        let xs: Vec<[f64; 3]> = b.points().collect();
+                        assert_eq!(xs.len(), b.len());
+                        if by_point {
+                            let mut k = 0;
+                            b.evaluate(|x| {
+                                assert_eq!(*x, xs[k]);
+                                k += 1;
+                                t.value(x)
+                            });
+                        } else {
+                            b.tell_all(xs.iter().map(|x| t.value(x)));
+                        }
+                        pb.extend(xs);
+                    }
+                    Next::Done(t) => break t,
+                }
+            };
+            assert_eq!(ps, pb);
+            assert_eq!(Some(termination), serial.termination());
+            assert_eq!(serial.best(), dts.best());
+            assert_eq!(serial.local_optima(), dts.local_optima());
+            assert_eq!(serial.evaluations(), dts.evaluations());
+        }
+    }
+}
+
+#[test]
+fn an_untold_batch_is_handed_out_again_and_missing_values_count_as_worst() {
+    let cfg = DtsConfig::for_dimension(2);
+    let mut dts = D64::<2>::with_seed([0.0; 2], [1.0; 2], cfg, 3).unwrap();
+    // The start point, then the two coordinate points of the first step.
+    match dts.next_batch() {
+        Next::Batch(b) => b.tell_all([1.0]),
+        Next::Done(t) => panic!("{t:?}"),
+    }
+    let first: Vec<[f64; 2]> = match dts.next_batch() {
+        Next::Batch(b) => b.points().collect(),
+        Next::Done(t) => panic!("{t:?}"),
+    };
+    assert_eq!(first.len(), 2);
+    assert_eq!(dts.evaluations(), 3);
+    assert_eq!(dts.ask(), Ask::Wait);
+    match dts.next_batch() {
+        Next::Batch(b) => {
+            assert_eq!(b.points().collect::<Vec<_>>(), first);
+            // One value for two points: the second counts as the worst.
+            b.tell_all([0.5]);
+        }
+        Next::Done(t) => panic!("{t:?}"),
+    }
+    assert_eq!(dts.evaluations(), 3);
+    assert_eq!(dts.best().map(|p| (p.x, p.f)), Some((first[0], 0.5)));
+    // An asked point is answered through the next batch.
+    let Ask::Point(x) = dts.ask() else {
+        panic!("no point")
+    };
+    match dts.next_batch() {
+        Next::Batch(b) => {
+            assert_eq!(b.points().next(), Some(x));
+            assert_eq!(b.len(), 2);
+            b.tell_all([f64::NAN; 8]);
+        }
+        Next::Done(t) => panic!("{t:?}"),
+    }
 }
 
 #[test]
