@@ -1,11 +1,12 @@
 //! On-board tuning: the core's Directed Tabu Search, with its const capacities,
-//! driven one evaluation at a time over the five design ratios in `[0.5, 2]`.
+//! driven one evaluation at a time (each batch of independent points evaluated
+//! in ask order) over the five design ratios in `[0.5, 2]`.
 //!
 //! The same function runs in the firmware and, on the host, in the cross-check
 //! test: with the same seed, the same inputs and the same `f32` arithmetic the two
 //! runs ask the same points and find the same best, bit for bit.
 
-use hemopt_core::dts::{Ask, Dts, DtsConfig, Termination};
+use hemopt_core::dts::{Dts, DtsConfig, Next, Termination};
 use hemopt_core::hem::{N_DESIGN, RATIO_MAX, RATIO_MIN};
 use hemopt_core::{ParamError, Real};
 
@@ -50,21 +51,15 @@ where
     )?;
     let mut failures = 0;
     let termination = loop {
-        match dts.ask() {
-            Ask::Point(x) => {
-                let v = match f(&x) {
-                    Some(v) => v,
-                    None => {
-                        failures += 1;
-                        R::MAX
-                    }
-                };
-                // One point is out at a time, so a tell cannot be refused.
-                let _ = dts.tell(v);
-            }
-            // Serial evaluation never leaves a value outstanding.
-            Ask::Wait => break Termination::BudgetExhausted,
-            Ask::Done(t) => break t,
+        match dts.next_batch() {
+            Next::Batch(batch) => batch.evaluate(|x| match f(x) {
+                Some(v) => v,
+                None => {
+                    failures += 1;
+                    R::MAX
+                }
+            }),
+            Next::Done(t) => break t,
         }
     };
     let best = dts.best();

@@ -9,7 +9,7 @@
 use criterion::{black_box, Criterion};
 use hemopt::dts_driver::{minimize, DriverOptions};
 use hemopt::dtsbench;
-use hemopt_core::dts::{Ask, Dts, DtsConfig};
+use hemopt_core::dts::{Dts, DtsConfig, Next};
 use hemopt_core::testfns;
 
 fn whole_runs(c: &mut Criterion) {
@@ -22,8 +22,8 @@ fn whole_runs(c: &mut Criterion) {
                 else {
                     return;
                 };
-                while let Ask::Point(x) = dts.ask() {
-                    let _ = dts.tell(testfns::branin(&x));
+                while let Next::Batch(batch) = dts.next_batch() {
+                    batch.evaluate(|x| testfns::branin(x));
                 }
                 black_box(dts.best());
             })

@@ -1,19 +1,20 @@
 //! Host driver for the core's Directed Tabu Search state machine.
 //!
-//! The core's [`Dts`] only asks and tells; this module owns the loop. It hands
-//! out each batch of mutually independent points ([`Dts::batch_remaining`]: the
+//! The core's [`Dts`] only asks and tells; this module owns the loop. It takes
+//! each batch of mutually independent points ([`Dts::next_batch`]: the
 //! coordinate trial points of an exploration step, the two APS points, the new
 //! vertices of a simplex), evaluates the batch with rayon when
-//! [`DriverOptions::parallel`] is set, and tells the values back in the order the
-//! points were asked. Because the machine only sees values in that fixed order,
-//! the run is bit-identical for any number of threads.
+//! [`DriverOptions::parallel`] is set, and tells the values back through the
+//! batch in the order the points were asked. Because the machine only sees
+//! values in that fixed order, the run is bit-identical for any number of
+//! threads.
 //!
 //! Non-finite values and evaluation errors ([`minimize_fallible`]) count as the
 //! worst value and never reach the caller as errors.
 
 use std::io::IsTerminal;
 
-use hemopt_core::dts::{Ask, Dts, DtsConfig, Point, Termination};
+use hemopt_core::dts::{Dts, DtsConfig, Next, Point, Termination};
 use hemopt_core::ParamError;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -127,21 +128,12 @@ where
     let mut index = 0u64;
     let mut non_finite = 0u64;
     let termination = loop {
+        let batch = match dts.next_batch() {
+            Next::Batch(batch) => batch,
+            Next::Done(t) => break t,
+        };
         points.clear();
-        for _ in 0..dts.batch_remaining() {
-            match dts.ask() {
-                Ask::Point(x) => points.push(x),
-                Ask::Wait | Ask::Done(_) => break,
-            }
-        }
-        if points.is_empty() {
-            // Every value is in, so the machine either hands out a point or ends.
-            match dts.ask() {
-                Ask::Point(x) => points.push(x),
-                Ask::Done(t) => break t,
-                Ask::Wait => break dts.termination().unwrap_or(Termination::Completed),
-            }
-        }
+        points.extend(batch.points());
         values.clear();
         if options.parallel && points.len() > 1 {
             values.par_extend(points.par_iter().map(&f));
@@ -154,9 +146,9 @@ where
                 non_finite += 1;
             }
             observer(index, x, v);
-            // Cannot fail: every value answers an asked point.
-            let _ = dts.tell(v);
         }
+        // One value per point, in ask order.
+        batch.tell_all(values.iter().copied());
         if let Some(b) = &bar {
             let best = dts.best().map_or(f64::NAN, |p| p.f);
             b.set_message(format!("{:?}, best {best:.6e}", dts.stage()));
