@@ -125,6 +125,8 @@ pub struct DtsConfig<R: Real> {
 
 impl<R: Real> DtsConfig<R> {
     /// The defaults for `n` variables (see `docs/dts.md` for how each was chosen).
+    /// Their `tabu_size`, `max(16, 2n + 2)`, needs a tabu-list capacity `L` at
+    /// least that large (the default capacity serves up to n = 7).
     pub fn for_dimension(n: usize) -> Self {
         let n32 = u32::try_from(n).unwrap_or(u32::MAX);
         DtsConfig {
