@@ -7,20 +7,25 @@
 //! ## Layers, bottom to top
 //!
 //! - [`real`]: the scalar trait, every transcendental function through `libm`
-//!   (or `micromath` for fast `f32`);
+//!   (or `micromath` for fast `f32`), and a single-precision sine–cosine pair;
 //! - [`error`]: typed `Copy` errors; nothing in the core panics;
-//! - [`hem`]: the mount of seed eqs. (1)–(9): validated parameters, fluid state,
-//!   derivatives, forces on the upper end and on the base;
-//! - [`excitation`]: engine-order forcing of eq. (11) over a speed profile;
-//! - [`ode`] (with [`linalg`]): RK4, Dormand–Prince 5(4) and an L-stable Rosenbrock
-//!   2(3) over fixed-size arrays;
-//! - [`single`]: model No. 3, a mass on one mount, eq. (10);
+//! - [`system`]: the [`System`](system::System) (what an integrator integrates) and
+//!   [`Model`](system::Model) (what an objective observes) traits;
+//! - [`linalg`]: fixed-size dense LU with partial pivoting;
+//! - [`hem`]: the mount of seed eqs. (1)–(9) and their analytic partial derivatives:
+//!   validated parameters, fluid state, forces on the upper end and on the base;
+//! - [`excitation`]: engine-order forcing of eq. (11) over a speed profile (speed,
+//!   crank angle, speed rate, fade-in);
+//! - [`ode`]: RK4, Dormand–Prince 5(4) and one Rosenbrock engine (Ros23, Rodas4 with
+//!   dense output) over a linear-solve trait, with shared step control;
+//! - [`single`]: model No. 3, a mass on one mount, eq. (10), its structured solve and
+//!   the ECU integrator;
 //! - [`objective`]: streaming band-limited mean square and the sampling loop;
 //! - [`dts`]: Directed Tabu Search as an ask/tell state machine with const-capacity
-//!   memories.
+//!   memories; `testfns` (feature `testfns`, off by default): its benchmark
+//!   functions, for the host's benchmark and the tests.
 //!
-//! Data flows one way: parameters → model → integrator → signal → objective →
-//! optimizer. Nothing lower imports anything higher.
+//! Data flows one way: each module imports only modules above it in this list.
 
 #![no_std]
 #![forbid(unsafe_code)]
@@ -36,6 +41,7 @@ pub mod ode;
 pub mod real;
 pub mod single;
 pub mod system;
+#[cfg(any(test, feature = "testfns"))]
 pub mod testfns;
 
 pub use error::{OdeError, ParamError};

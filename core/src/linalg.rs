@@ -7,12 +7,6 @@
 
 use crate::real::Real;
 
-/// Element `i` of `a`, or the default value out of range (still used by `dts`).
-#[inline(always)]
-pub(crate) fn at<R: Copy + Default, const N: usize>(a: &[R; N], i: usize) -> R {
-    a.get(i).copied().unwrap_or_default()
-}
-
 /// Factor `a` in place as `P·a = L·U` (unit lower `L` below the diagonal, `U` on and
 /// above it). `piv[k]` is the row swapped with row `k` at step `k`.
 /// Returns `false` when a pivot is zero or not finite (singular matrix).
