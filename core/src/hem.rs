@@ -338,24 +338,42 @@ impl<R: Real> HemParams<R> {
     /// `transmitted` partials of eq. (7) stay zero: they cost two arc tangents that
     /// a model whose Jacobian does not hold `F_T` should not pay, see
     /// [`transmitted_force_partials`](Self::transmitted_force_partials)).
+    ///
+    /// The partials are written into `jp` in place: every entry that can be non-zero
+    /// for this mount is written, the others are left as they are, so pass a
+    /// [`FluidPartials::default`] or one last used with the same mount.
     pub fn fluid_derivatives_and_partials(
         &self,
         s: &[R; HEM_STATES],
         xe_dot: R,
         ds: &mut [R; HEM_STATES],
-    ) -> FluidPartials<R> {
-        let mut jp = FluidPartials::default();
-        *ds = self.fluid_eval(s, xe_dot, Some(&mut jp));
-        jp
+        jp: &mut FluidPartials<R>,
+    ) {
+        *ds = self.fluid_eval(s, xe_dot, Some((jp, true)));
+    }
+
+    /// [`fluid_derivatives_and_partials`](Self::fluid_derivatives_and_partials)
+    /// rewriting only the partials that depend on the state (the flow-dependent
+    /// diagonals of eqs. (4)–(6), the end stop's `∂Q̇_d/∂X_d` and the bell passage's
+    /// `∂Q̇_b/∂ẋ_e`) in a `jp` that the full function filled before for this mount:
+    /// the others are constants of the parameters. What a fixed-step ECU loop runs.
+    pub fn fluid_derivatives_and_varying_partials(
+        &self,
+        s: &[R; HEM_STATES],
+        xe_dot: R,
+        ds: &mut [R; HEM_STATES],
+        jp: &mut FluidPartials<R>,
+    ) {
+        *ds = self.fluid_eval(s, xe_dot, Some((jp, false)));
     }
 
     /// Eqs. (1)–(6), each beside its partial derivatives (written into `jp` when
-    /// given; entries not written are zero).
+    /// given: all of them, or with `false` only those that depend on the state).
     fn fluid_eval(
         &self,
         s: &[R; HEM_STATES],
         xe_dot: R,
-        jp: Option<&mut FluidPartials<R>>,
+        jp: Option<(&mut FluidPartials<R>, bool)>,
     ) -> [R; HEM_STATES] {
         let p = &self.raw;
         let two = R::of(2.0);
@@ -415,38 +433,45 @@ impl<R: Real> HemParams<R> {
         // (2) upper chamber, (3) lower chamber
         let dp_1 = (a_u * xe_dot - q_b - q_i - q_d) / p.c_1;
         let dp_2 = (q_i + q_d) / p.c_2;
-        if let Some(j) = jp {
+        if let Some((j, constants)) = jp {
             let one = R::ONE;
             let d = &mut j.ds_ds;
             // rows [P_B, P_1, P_2, Q_B, Q_I, Q_D, X_D], columns likewise
+            // State-dependent: the flow-dependent diagonals and the end stop.
             if p.bell {
-                d[P_B][Q_B] = one / p.c_b;
-                j.ds_dv[P_B] = a_bp / p.c_b;
-                d[P_1][Q_B] = -one / p.c_1;
-                d[Q_B][P_B] = -one / p.i_b;
-                d[Q_B][P_1] = one / p.i_b;
                 d[Q_B][Q_B] = -r_qb / p.i_b;
                 j.ds_dv[Q_B] = -r_qb * p.a_b / p.i_b;
             }
-            d[P_1][Q_I] = -one / p.c_1;
-            j.ds_dv[P_1] = a_u / p.c_1;
-            d[P_2][Q_I] = one / p.c_2;
-            d[Q_I][P_1] = one / p.i_i;
-            d[Q_I][P_2] = -one / p.i_i;
             d[Q_I][Q_I] = -r_qi / p.i_i;
             if moving {
-                d[P_1][Q_D] = -one / p.c_1;
-                d[P_2][Q_D] = one / p.c_2;
-                d[Q_D][P_1] = one / p.i_d;
-                d[Q_D][P_2] = -one / p.i_d;
                 d[Q_D][Q_D] = -r_qd / p.i_d;
                 d[Q_D][X_D] = -r_xd / p.i_d;
-                d[X_D][Q_D] = one / p.a_d;
             }
-            // (9) F_u = A_u P_1 + A_bp P_b
-            j.upper[P_1] = a_u;
-            if p.bell {
-                j.upper[P_B] = a_bp;
+            if constants {
+                if p.bell {
+                    d[P_B][Q_B] = one / p.c_b;
+                    j.ds_dv[P_B] = a_bp / p.c_b;
+                    d[P_1][Q_B] = -one / p.c_1;
+                    d[Q_B][P_B] = -one / p.i_b;
+                    d[Q_B][P_1] = one / p.i_b;
+                }
+                d[P_1][Q_I] = -one / p.c_1;
+                j.ds_dv[P_1] = a_u / p.c_1;
+                d[P_2][Q_I] = one / p.c_2;
+                d[Q_I][P_1] = one / p.i_i;
+                d[Q_I][P_2] = -one / p.i_i;
+                if moving {
+                    d[P_1][Q_D] = -one / p.c_1;
+                    d[P_2][Q_D] = one / p.c_2;
+                    d[Q_D][P_1] = one / p.i_d;
+                    d[Q_D][P_2] = -one / p.i_d;
+                    d[X_D][Q_D] = one / p.a_d;
+                }
+                // (9) F_u = A_u P_1 + A_bp P_b
+                j.upper[P_1] = a_u;
+                if p.bell {
+                    j.upper[P_B] = a_bp;
+                }
             }
         }
         [dp_b, dp_1, dp_2, dq_b, dq_i, dq_d, dx_d]
@@ -614,7 +639,9 @@ impl<R: Real> System<R, HEM_STATES> for Shaker<R> {
     ) -> bool {
         let (_, v) = self.input(t);
         let mut ds = [R::ZERO; HEM_STATES];
-        let jp = self.hem.fluid_derivatives_and_partials(y, v, &mut ds);
+        let mut jp = FluidPartials::default();
+        self.hem
+            .fluid_derivatives_and_partials(y, v, &mut ds, &mut jp);
         *jac = jp.ds_ds;
         // ∂ṡ/∂t = ∂ṡ/∂ẋ_e · ẍ_e, ẍ_e = −X ω² sin ωt
         let (s, _) = (self.omega * t).sin_cos();

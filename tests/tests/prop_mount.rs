@@ -63,7 +63,10 @@ impl System<f64, 9> for Powered {
         let mut s = [0.0; HEM_STATES];
         s.copy_from_slice(&y[..HEM_STATES]);
         let mut ds = [0.0; HEM_STATES];
-        let mut p = self.0.hem.fluid_derivatives_and_partials(&s, v, &mut ds);
+        let mut p = hemopt_core::hem::FluidPartials::default();
+        self.0
+            .hem
+            .fluid_derivatives_and_partials(&s, v, &mut ds, &mut p);
         p.transmitted = self.0.hem.transmitted_force_partials(&s);
         *j = [[0.0; 9]; 9];
         for k in 0..HEM_STATES {

@@ -32,6 +32,11 @@ pub trait LinearSolve<R: Real, const N: usize, S: System<R, N> + ?Sized> {
         self.jacobian(sys, t, y, dfdt)
     }
 
+    /// Forget what was kept of the system between steps (the integrator calls it
+    /// when it restarts from a state it did not produce, and on reset): a solver
+    /// may keep the parts of the Jacobian that do not change along a trajectory.
+    fn restart(&mut self) {}
+
     /// Factor `W = I − γJ` for the last Jacobian; `false` when it is singular.
     fn factor(&mut self, sys: &S, gamma: R) -> bool;
 

@@ -192,19 +192,24 @@ where
             stats.rhs_evals += 1;
             &fi
         };
-        for ((o, &fk), &tk) in ui.iter_mut().zip(f.iter()).zip(dfdt.iter()) {
-            *o = fk + gi * h * tk;
+        // u_i = hγ·(f_i + γ_i h ∂f/∂t + Σ (c_ij/h) u_j), scaled in the same pass.
+        let gt = hg * gi * h;
+        if gt != R::ZERO {
+            for ((o, &fk), &tk) in ui.iter_mut().zip(f.iter()).zip(dfdt.iter()) {
+                *o = hg * fk + gt * tk;
+            }
+        } else {
+            for (o, &fk) in ui.iter_mut().zip(f.iter()) {
+                *o = hg * fk;
+            }
         }
         for (uj, &cij) in done.iter().zip(c.iter()) {
             if cij != R::ZERO {
-                let w = cij * inv_h;
+                let w = hg * cij * inv_h;
                 for (o, &v) in ui.iter_mut().zip(uj.iter()) {
                     *o += w * v;
                 }
             }
-        }
-        for o in ui.iter_mut() {
-            *o *= hg;
         }
         solver.solve(sys, ui);
         if tab.fsal && i + 1 == tab.stages {
@@ -212,15 +217,25 @@ where
         }
     }
     let mut y1 = *y0;
-    let mut err = [R::ZERO; N];
-    for ((ui, &m), &e) in u.iter().zip(tab.m.iter()).zip(tab.e.iter()).take(n_stages) {
-        for ((o, eo), &v) in y1.iter_mut().zip(err.iter_mut()).zip(ui.iter()) {
-            *o += m * v;
-            *eo += e * v;
+    for (ui, &m) in u.iter().zip(tab.m.iter()).take(n_stages) {
+        if m != R::ZERO {
+            for (o, &v) in y1.iter_mut().zip(ui.iter()) {
+                *o += m * v;
+            }
         }
     }
     let en = match tol {
-        Some(tol) => tol.err_norm(&err, y0, &y1),
+        Some(tol) => {
+            let mut err = [R::ZERO; N];
+            for (ui, &e) in u.iter().zip(tab.e.iter()).take(n_stages) {
+                if e != R::ZERO {
+                    for (o, &v) in err.iter_mut().zip(ui.iter()) {
+                        *o += e * v;
+                    }
+                }
+            }
+            tol.err_norm(&err, y0, &y1)
+        }
         None => R::ZERO,
     };
     Trial { y1, en, f1: f_last }
@@ -413,16 +428,18 @@ where
             self.y = *y;
             self.f0 = None;
             self.last = None;
+            self.solver.restart();
         }
         let mut attempts: u64 = 0;
         match self.mode {
             StepMode::Fixed(h) => {
                 let span = t_end - self.t;
                 if span > R::ZERO {
+                    // Each step advances `self.t` by `h` (no integer-to-float
+                    // conversion per step: software on a Cortex-M4F); the last lands
+                    // on `t_end` exactly below.
                     let (n, h) = fixed_substeps(span, h);
-                    let t_start = self.t;
-                    for k in 0..n {
-                        self.t = t_start + R::of(k as f64) * h;
+                    for _ in 0..n {
                         self.step(sys, t_end, h, &mut attempts)?;
                     }
                 }
@@ -457,6 +474,8 @@ where
 }
 
 impl<R: Real, const N: usize, L> Work for Rosenbrock<R, N, L> {
+    // (A restart from new values after `reset` also restarts the solver: see
+    // `advance_with`.)
     fn stats(&self) -> Stats {
         self.stats
     }

@@ -57,7 +57,7 @@ pub struct SingleMount<R: Real> {
 }
 
 /// `f(t, y)` of model No. 3 with everything its Jacobian needs.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, Default)]
 pub struct Linearization<R: Real> {
     /// `f(t, y)`.
     pub f: [R; SINGLE_STATES],
@@ -141,19 +141,29 @@ impl<R: Real> SingleMount<R> {
         [v, a, d0, d1, d2, d3, d4, d5, d6]
     }
 
-    /// `f(t, y)`, the mount's partial derivatives and `∂v̇/∂t`, in one pass.
-    pub fn linearize(&self, t: R, y: &[R; SINGLE_STATES]) -> Linearization<R> {
+    /// `f(t, y)`, the mount's partial derivatives and `∂v̇/∂t`, in one pass, into
+    /// `lin`: all partials, or with `varying_only` those that depend on the state
+    /// (in a `lin` filled in full before for this model).
+    pub fn linearize(
+        &self,
+        t: R,
+        y: &[R; SINGLE_STATES],
+        lin: &mut Linearization<R>,
+        varying_only: bool,
+    ) {
         let [_, v, ..] = *y;
         let mut ds = [R::ZERO; HEM_STATES];
-        let fluid = self
-            .hem
-            .fluid_derivatives_and_partials(&Self::fluid(y), v, &mut ds);
-        let (force, rate) = self.forcing.value_and_rate(&self.profile.phase(t));
-        Linearization {
-            f: self.eval(force, y, &ds),
-            fluid,
-            dv_dt: rate / self.mass,
+        let s = Self::fluid(y);
+        if varying_only {
+            self.hem
+                .fluid_derivatives_and_varying_partials(&s, v, &mut ds, &mut lin.fluid);
+        } else {
+            self.hem
+                .fluid_derivatives_and_partials(&s, v, &mut ds, &mut lin.fluid);
         }
+        let (force, rate) = self.forcing.value_and_rate(&self.profile.phase(t));
+        lin.f = self.eval(force, y, &ds);
+        lin.dv_dt = rate / self.mass;
     }
 }
 
@@ -172,7 +182,8 @@ impl<R: Real> System<R, SINGLE_STATES> for SingleMount<R> {
         jac: &mut [[R; SINGLE_STATES]; SINGLE_STATES],
         dfdt: &mut [R; SINGLE_STATES],
     ) -> bool {
-        let lin = self.linearize(t, y);
+        let mut lin = Linearization::default();
+        self.linearize(t, y, &mut lin, false);
         *jac = Partials::of(self, &lin).dense();
         *dfdt = [R::ZERO; SINGLE_STATES];
         if let Some(d) = dfdt.get_mut(1) {

@@ -132,8 +132,12 @@ struct Factors<R: Real> {
 /// [`LinearSolve`] of model No. 3 by structured elimination.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct SingleSolve<R: Real> {
+    lin: Linearization<R>,
     p: Partials<R>,
     f: Factors<R>,
+    /// The constant partials of the model are in `lin` and `p` (see
+    /// [`LinearSolve::restart`]).
+    primed: bool,
 }
 
 impl<R: Real> SingleSolve<R> {
@@ -198,11 +202,32 @@ impl<R: Real> SingleSolve<R> {
         })
     }
 
-    fn store(&mut self, m: &SingleMount<R>, lin: &Linearization<R>, dfdt: &mut [R; SINGLE_STATES]) {
-        self.p = Partials::of(m, lin);
+    /// Linearize `m` at `(t, y)` and keep the Jacobian entries: all of them once,
+    /// then only those that depend on the state
+    /// (`HemParams::fluid_derivatives_and_varying_partials`: in the rows of `Q_b`,
+    /// `Q_i` and `Q_d`).
+    fn linearize(
+        &mut self,
+        m: &SingleMount<R>,
+        t: R,
+        y: &[R; SINGLE_STATES],
+        dfdt: &mut [R; SINGLE_STATES],
+    ) {
+        m.linearize(t, y, &mut self.lin, self.primed);
+        if self.primed {
+            let (d, e) = (&self.lin.fluid.ds_ds, &self.lin.fluid.ds_dv);
+            self.p.j51 = e[Q_B];
+            self.p.j55 = d[Q_B][Q_B];
+            self.p.j66 = d[Q_I][Q_I];
+            self.p.j77 = d[Q_D][Q_D];
+            self.p.j78 = d[Q_D][X_D];
+        } else {
+            self.p = Partials::of(m, &self.lin);
+            self.primed = true;
+        }
         *dfdt = [R::ZERO; SINGLE_STATES];
         if let Some(d) = dfdt.get_mut(1) {
-            *d = lin.dv_dt;
+            *d = self.lin.dv_dt;
         }
     }
 }
@@ -215,8 +240,7 @@ impl<R: Real> LinearSolve<R, SINGLE_STATES, SingleMount<R>> for SingleSolve<R> {
         y: &[R; SINGLE_STATES],
         dfdt: &mut [R; SINGLE_STATES],
     ) -> Result<(), OdeError> {
-        let lin = sys.linearize(t, y);
-        self.store(sys, &lin, dfdt);
+        self.linearize(sys, t, y, dfdt);
         Ok(())
     }
 
@@ -228,10 +252,13 @@ impl<R: Real> LinearSolve<R, SINGLE_STATES, SingleMount<R>> for SingleSolve<R> {
         f: &mut [R; SINGLE_STATES],
         dfdt: &mut [R; SINGLE_STATES],
     ) -> Result<(), OdeError> {
-        let lin = sys.linearize(t, y);
-        *f = lin.f;
-        self.store(sys, &lin, dfdt);
+        self.linearize(sys, t, y, dfdt);
+        *f = self.lin.f;
         Ok(())
+    }
+
+    fn restart(&mut self) {
+        self.primed = false;
     }
 
     fn factor(&mut self, _sys: &SingleMount<R>, gamma: R) -> bool {

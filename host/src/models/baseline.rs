@@ -31,7 +31,11 @@ struct Entry {
 }
 
 fn cache_dir() -> Option<PathBuf> {
-    let var = |k: &str| std::env::var_os(k).filter(|v| !v.is_empty()).map(PathBuf::from);
+    let var = |k: &str| {
+        std::env::var_os(k)
+            .filter(|v| !v.is_empty())
+            .map(PathBuf::from)
+    };
     var("HEMOPT_CACHE_DIR")
         .or_else(|| var("XDG_CACHE_HOME").map(|d| d.join("hemopt")))
         .or_else(|| var("HOME").map(|d| d.join(".cache").join("hemopt")))

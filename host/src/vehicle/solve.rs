@@ -84,9 +84,10 @@ impl Dynamics {
             let xe_dot = dot(&l.w, &y[n..2 * n]);
             let mut ds = [0.0; HEM_STATES];
             out.hydraulic[i] = true;
-            let mut jp = self.hem.fluid_derivatives_and_partials(&s, xe_dot, &mut ds);
+            let jp = &mut out.partials[i];
+            self.hem
+                .fluid_derivatives_and_partials(&s, xe_dot, &mut ds, jp);
             jp.transmitted = self.hem.transmitted_force_partials(&s);
-            out.partials[i] = jp;
         }
         out
     }
