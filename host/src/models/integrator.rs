@@ -12,6 +12,9 @@ use crate::config::{Config, Method};
 use crate::error::HemoptError;
 
 /// The configured integrator of an `N`-state model whose structured solver is `L`.
+// One integrator per evaluation, built once and moved into the run: its size is
+// not worth a box.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, Copy)]
 pub enum AnyIntegrator<const N: usize, L> {
     /// A Rosenbrock method (Ros23 or Rodas4) with dense output.

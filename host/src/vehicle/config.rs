@@ -37,6 +37,9 @@
 //! # …
 //! ```
 
+// Matrix code indexes rows and columns as the equations do.
+#![allow(clippy::needless_range_loop)]
+
 use serde::{Deserialize, Serialize};
 
 use super::error::config_err;
