@@ -505,7 +505,9 @@ impl Config {
             3600.0,
             false,
         )?;
-        ParamError::check("reproduce.fig4_bin_rpm", r.fig4_bin_rpm, 0.0, 5000.0, true)?;
+        // At least 1 rpm: Fig. 4 holds one bin per width over the run-up's
+        // speed range (at most 20 000 bins), never a number that overflows.
+        ParamError::check("reproduce.fig4_bin_rpm", r.fig4_bin_rpm, 1.0, 5000.0, false)?;
         count("reproduce.local_points", r.local_points as u64, 0.0, 7.0)?;
         Ok(())
     }

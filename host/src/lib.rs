@@ -16,6 +16,7 @@ pub mod models;
 pub mod modes;
 pub mod output;
 pub mod plot;
+pub mod report;
 pub mod reproduce;
 pub mod study;
 pub mod vehicle;

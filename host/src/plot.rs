@@ -1,9 +1,9 @@
-//! SVG line charts (plotters, SVG backend only: no system font libraries).
+//! SVG line charts (plotters, SVG backend only: no system font libraries). The
+//! chart is rendered to text; [`crate::output`] writes it.
 
 use plotters::prelude::*;
 
 use crate::error::HemoptError;
-use crate::output::write_atomic;
 
 /// One named curve.
 pub struct Series {
@@ -128,8 +128,8 @@ where
     Ok(())
 }
 
-/// Render panels stacked vertically into an SVG file.
-pub fn write_svg(path: &std::path::Path, panels: &[Panel]) -> Result<(), HemoptError> {
+/// Render panels stacked vertically as an SVG document.
+pub fn render_svg(panels: &[Panel]) -> Result<String, HemoptError> {
     let mut svg = String::new();
     {
         let h = 360 * panels.len().max(1) as u32;
@@ -141,5 +141,5 @@ pub fn write_svg(path: &std::path::Path, panels: &[Panel]) -> Result<(), HemoptE
         }
         root.present().map_err(draw_err)?;
     }
-    write_atomic(path, svg.as_bytes())
+    Ok(svg)
 }

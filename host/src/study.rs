@@ -267,6 +267,27 @@ pub struct StudySettings {
     pub steady: SteadySettings,
     /// Parameters studied.
     pub parameters: Vec<String>,
+    /// Show a progress bar on a terminal (standard error).
+    pub progress: bool,
+}
+
+/// A bar over `n` steady-state runs on standard error, when wanted and on a
+/// terminal (`indicatif` ignores a standard error that cannot be written).
+fn study_bar(wanted: bool, n: usize) -> Option<indicatif::ProgressBar> {
+    use std::io::IsTerminal;
+    if !wanted || !std::io::stderr().is_terminal() {
+        return None;
+    }
+    let bar = indicatif::ProgressBar::with_draw_target(
+        Some(n as u64),
+        indicatif::ProgressDrawTarget::stderr(),
+    );
+    if let Ok(style) = indicatif::ProgressStyle::with_template(
+        "{spinner} parameter study {pos}/{len} steady-state runs, {elapsed} (about {eta} left)",
+    ) {
+        bar.set_style(style);
+    }
+    Some(bar)
 }
 
 /// A parameter variation the mount cannot take (e.g. a bell plate larger than the
@@ -320,15 +341,26 @@ pub fn parameter_study(cfg: &Config, s: &StudySettings) -> Result<StudyOutcome, 
         .flat_map(|v| s.rpms.iter().map(move |&r| (v, r)))
         .collect();
     let design = DesignRatios::baseline();
+    let bar = study_bar(s.progress, s.rpms.len() + jobs.len());
+    let tick = || {
+        if let Some(b) = &bar {
+            b.inc(1);
+        }
+    };
     let base: Vec<SteadyPeak> = s
         .rpms
         .par_iter()
         .map(|&r| steady_peak(cfg, ModelKind::Full, &design, r, s.steady))
+        .inspect(|_| tick())
         .collect::<Result<_, _>>()?;
     let results: Vec<SteadyPeak> = jobs
         .par_iter()
         .map(|&(v, r)| steady_peak(&variants[v].2, ModelKind::Full, &design, r, s.steady))
+        .inspect(|_| tick())
         .collect::<Result<_, _>>()?;
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
     let mut curves = Vec::new();
     let mut ranking = Vec::new();
     let n = s.rpms.len();

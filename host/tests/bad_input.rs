@@ -524,7 +524,7 @@ fn cases() -> Vec<Case> {
                 "blocker/s.csv",
             ],
             "blocker",
-            "File exists",
+            "not a folder",
         ),
         cli(
             "CSV onto a directory",
@@ -554,19 +554,219 @@ fn cases() -> Vec<Case> {
                 "blocker/d.svg",
             ],
             "blocker",
-            "File exists",
+            "not a folder",
         ),
         cli(
             "study folder under a regular file",
             &["study", "params", "--quick", "--out", "blocker/out"],
             "blocker/out",
-            "Not a directory",
+            "not a folder",
         ),
         cli(
             "reproduce folder under a regular file",
             &["reproduce", "--quick", "--out", "blocker/out"],
             "blocker/out",
-            "Not a directory",
+            "not a folder",
+        ),
+        cli(
+            "CSV onto a symbolic link",
+            &[
+                "simulate",
+                "--model",
+                "3",
+                "--rpm",
+                "3000",
+                "--duration",
+                "0.01",
+                "--out",
+                "link",
+            ],
+            "--out",
+            "symbolic link",
+        ),
+        cli(
+            "CSV onto a dangling symbolic link",
+            &[
+                "simulate",
+                "--model",
+                "3",
+                "--rpm",
+                "3000",
+                "--duration",
+                "0.01",
+                "--out",
+                "dangling",
+            ],
+            "--out",
+            "symbolic link",
+        ),
+        cli(
+            "CSV onto a device",
+            &[
+                "simulate",
+                "--model",
+                "3",
+                "--rpm",
+                "3000",
+                "--duration",
+                "0.01",
+                "--out",
+                "/dev/null",
+            ],
+            "--out",
+            "character device",
+        ),
+        cli(
+            "plot onto a symbolic link",
+            &[
+                "dynstiff",
+                "--amplitude-mm",
+                "1",
+                "--points",
+                "2",
+                "--out",
+                "link",
+            ],
+            "--out",
+            "symbolic link",
+        ),
+        cli(
+            "plot named .csv",
+            &[
+                "dynstiff",
+                "--amplitude-mm",
+                "1",
+                "--points",
+                "2",
+                "--out",
+                "d.csv",
+            ],
+            "--out",
+            ".csv",
+        ),
+        cli(
+            "reproduce folder a symbolic link",
+            &["reproduce", "--quick", "--out", "dirlink"],
+            "--out",
+            "symbolic link",
+        ),
+        cli(
+            "study folder a regular file",
+            &["study", "params", "--quick", "--out", "blocker"],
+            "--out",
+            "regular file",
+        ),
+        // ----- one grammar
+        cli("no arguments", &[], "a command is required", "dynstiff"),
+        cli(
+            "group without its subcommand",
+            &["study"],
+            "study",
+            "params",
+        ),
+        cli(
+            "model negative",
+            &["objective", "--model", "-1"],
+            "--model",
+            "-1",
+        ),
+        cli(
+            "option where a value belongs",
+            &["objective", "--model", "--json"],
+            "--model",
+            "--json",
+        ),
+        cli(
+            "duration with the run-up",
+            &[
+                "simulate",
+                "--model",
+                "3",
+                "--run-up",
+                "--duration",
+                "5",
+                "--out",
+                "s.csv",
+            ],
+            "--duration",
+            "--run-up",
+        ),
+        cli(
+            "duration without a speed",
+            &[
+                "simulate",
+                "--model",
+                "3",
+                "--duration",
+                "5",
+                "--out",
+                "s.csv",
+            ],
+            "--duration",
+            "--rpm",
+        ),
+        Case {
+            what: "configuration given twice",
+            args: &["objective", "--model", "3", "--config", "c.toml"],
+            config: Some("[hem]\n"),
+            field: "--config",
+            value: "2 times",
+        },
+        cli(
+            "seed negative",
+            &["optimize", "--model", "3", "--seed", "-1"],
+            "--seed",
+            "-1",
+        ),
+        cli(
+            "budget not whole",
+            &["optimize", "--model", "3", "--budget", "1.5"],
+            "--budget",
+            "1.5",
+        ),
+        cli(
+            "huge amplitude",
+            &["dynstiff", "--amplitude-mm", "1e308"],
+            "--amplitude-mm",
+            "1e308",
+        ),
+        cli(
+            "huge speed",
+            &[
+                "simulate", "--model", "3", "--rpm", "1e300", "--out", "s.csv",
+            ],
+            "--rpm",
+            "1e300",
+        ),
+        cli(
+            "work over the ceiling",
+            &["optimize", "--model", "1", "--budget", "1000000"],
+            "--work-limit",
+            "ceiling",
+        ),
+        cli(
+            "work limit zero",
+            &["--work-limit", "0", "objective", "--model", "3"],
+            "--work-limit",
+            "0",
+        ),
+        toml(
+            "table given twice",
+            "[hem]\nk_r = 1e5\n[hem]\nc_r = 1.0\n",
+            "hem",
+            "given twice",
+        ),
+        toml(
+            "huge physical parameter",
+            "[hem]\nk_r = 1e308\n",
+            "hem.k_r",
+            "1e308",
+        ),
+        toml(
+            "huge vehicle parameter",
+            "[vehicle.body]\nmass_kg = 1e300\n",
+            "vehicle.body.mass_kg",
+            "1e300",
         ),
     ]
 }
@@ -597,7 +797,11 @@ struct Outcome {
 fn run(case: &Case) -> Outcome {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("blocker"), "a regular file\n").unwrap();
+    let blocker_before = std::fs::read(dir.path().join("blocker")).unwrap();
     std::fs::create_dir(dir.path().join("folder")).unwrap();
+    std::os::unix::fs::symlink("blocker", dir.path().join("link")).unwrap();
+    std::os::unix::fs::symlink("nowhere", dir.path().join("dangling")).unwrap();
+    std::os::unix::fs::symlink("folder", dir.path().join("dirlink")).unwrap();
     let mut args: Vec<&str> = Vec::new();
     if let Some(text) = case.config {
         std::fs::write(dir.path().join("c.toml"), text).unwrap();
@@ -612,6 +816,20 @@ fn run(case: &Case) -> Outcome {
         .output()
         .unwrap();
     let after = tree(dir.path());
+    assert_eq!(
+        std::fs::read(dir.path().join("blocker")).unwrap(),
+        blocker_before,
+        "{args:?} wrote through a link into `blocker`"
+    );
+    for l in ["link", "dangling", "dirlink"] {
+        assert!(
+            std::fs::symlink_metadata(dir.path().join(l))
+                .unwrap()
+                .file_type()
+                .is_symlink(),
+            "{args:?} replaced the link `{l}`"
+        );
+    }
     Outcome {
         code: out.status.code(),
         stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
@@ -703,6 +921,14 @@ fn every_bad_input_exits_2_with_one_line_naming_the_field_and_leaves_no_output()
                 "does not give the value {:?}: {line:?}",
                 case.value
             ));
+        }
+        let longest_digits = line
+            .split(|c: char| !c.is_ascii_digit())
+            .map(str::len)
+            .max()
+            .unwrap_or(0);
+        if longest_digits > 17 {
+            bad(format!("a number of {longest_digits} digits: {line:?}"));
         }
         if line.contains("panicked") || line.contains("RUST_BACKTRACE") {
             bad(format!("panic: {line:?}"));

@@ -103,7 +103,7 @@ const FIELDS: &[Field] = &[
     n("reproduce", "local_points", 0.0, 7.0),
     f("reproduce", "steady_tol", 0.0, 0.5, true),
     f("reproduce", "steady_t_max_s", 0.0, 600.0, true),
-    f("reproduce", "fig4_bin_rpm", 0.0, 5000.0, true),
+    f("reproduce", "fig4_bin_rpm", 1.0, 5000.0, false),
 ];
 
 /// A value inside the field's range: either end (when allowed) or a

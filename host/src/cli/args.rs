@@ -1,0 +1,74 @@
+//! Values of the command line: range checks whose messages name the option and
+//! say what is allowed, with numbers written as a person writes them.
+
+use crate::error::{bound, num, HemoptError};
+use crate::models::ModelKind;
+
+/// An input error for `field`.
+pub fn input(field: &str, message: impl Into<String>) -> HemoptError {
+    HemoptError::Input {
+        field: field.into(),
+        message: message.into(),
+    }
+}
+
+/// `v` in `(lo, hi]`, finite.
+pub fn open_closed(field: &str, v: f64, lo: f64, hi: f64) -> Result<f64, HemoptError> {
+    if v.is_finite() && v > lo && v <= hi {
+        Ok(v)
+    } else {
+        Err(input(
+            field,
+            format!(
+                "{} is out of range: allowed ({}, {}]",
+                num(v),
+                bound(lo),
+                bound(hi)
+            ),
+        ))
+    }
+}
+
+/// A count `v` in `[lo, hi]`.
+pub fn count_in(field: &str, v: u64, lo: u64, hi: u64) -> Result<u64, HemoptError> {
+    if (lo..=hi).contains(&v) {
+        Ok(v)
+    } else {
+        Err(input(
+            field,
+            format!(
+                "{} is out of range: allowed [{}, {}]",
+                num(v as f64),
+                num(lo as f64),
+                num(hi as f64)
+            ),
+        ))
+    }
+}
+
+/// A whole number for clap: the message says what the text is not.
+pub fn whole(text: &str) -> Result<u64, String> {
+    if let Ok(v) = text.trim().parse::<u64>() {
+        return Ok(v);
+    }
+    match text.trim().parse::<f64>() {
+        Ok(v) if v < 0.0 => Err(format!("{} is negative: give a whole number", num(v))),
+        Ok(v) if v.is_finite() && v.fract() == 0.0 => Err(format!(
+            "{} is too large: give a whole number below 1.8e19",
+            num(v)
+        )),
+        Ok(v) => Err(format!("{} is not a whole number", num(v))),
+        Err(_) => Err(format!("`{text}` is not a number")),
+    }
+}
+
+/// The model named by `--model`.
+pub fn model(n: i64) -> Result<ModelKind, HemoptError> {
+    match u8::try_from(n) {
+        Ok(m) => ModelKind::from_number(m),
+        Err(_) => Err(input(
+            "--model",
+            format!("{n} is not a model: allowed 1, 2 or 3"),
+        )),
+    }
+}

@@ -1,0 +1,83 @@
+//! `hemopt dts-bench`: DTS on a classical test function, many runs.
+
+use std::fmt::Write as _;
+
+use clap::Args;
+
+use super::{args, work, Ctx};
+use crate::error::{num, HemoptError};
+use crate::output::stdout::{emit, emit_json};
+
+/// `hemopt dts-bench`.
+#[derive(Debug, Args)]
+pub struct DtsBenchArgs {
+    /// Test function name.
+    #[arg(long, allow_hyphen_values = true)]
+    pub function: String,
+    /// Independent runs.
+    #[arg(long, default_value_t = 100, allow_hyphen_values = true, value_parser = args::whole)]
+    pub runs: u64,
+    /// Seed of the first run (run i uses seed + i).
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = args::whole)]
+    pub seed: u64,
+    /// Evaluation budget per run.
+    #[arg(long, allow_hyphen_values = true, value_parser = args::whole)]
+    pub budget: Option<u64>,
+}
+
+/// Run `hemopt dts-bench`.
+pub fn run(ctx: &Ctx, a: &DtsBenchArgs) -> Result<(), HemoptError> {
+    let runs = args::count_in("--runs", a.runs, 1, 100_000)?;
+    if let Some(b) = a.budget {
+        args::count_in("--budget", b, 1, 10_000_000)?;
+    }
+    let Some(tf) = hemopt_core::testfns::by_name(&a.function) else {
+        let e = crate::dtsbench::BenchError::UnknownFunction {
+            name: a.function.clone(),
+            allowed: hemopt_core::testfns::NAMES.join(", "),
+        };
+        return Err(args::input("--function", e.to_string()));
+    };
+    ctx.admit(&work::dts_bench(runs, a.budget, tf.dimension))?;
+    let r = crate::dtsbench::run(&a.function, runs as usize, a.seed, a.budget)
+        .map_err(|e| args::input("--function", e.to_string()))?;
+    if ctx.json {
+        let v = serde_json::to_value(&r).map_err(|e| HemoptError::Output {
+            path: "standard output".into(),
+            message: e.to_string(),
+        })?;
+        return emit_json(&v);
+    }
+    let opt = |v: Option<f64>| v.map_or("-".to_string(), |x| format!("{x:.1}"));
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "DTS on {} ({}, {} variables): {} runs from seed {}{}",
+        r.function,
+        r.label,
+        r.dimension,
+        r.runs,
+        r.seed,
+        r.budget
+            .map_or(String::new(), |b| format!(", budget {b} per run"))
+    );
+    let _ = writeln!(
+        s,
+        "  success rate             {:.1} % ({} runs)",
+        100.0 * r.success_rate,
+        r.successes
+    );
+    let _ = writeln!(
+        s,
+        "  evaluations to success   mean {}, median {}",
+        opt(r.mean_evaluations),
+        opt(r.median_evaluations)
+    );
+    let _ = writeln!(
+        s,
+        "  evaluations per run      mean {:.1}",
+        r.mean_total_evaluations
+    );
+    let _ = writeln!(s, "  error |f_best - f*|      mean {}", num(r.mean_error));
+    emit(&s)
+}

@@ -1,0 +1,122 @@
+//! `hemopt dynstiff`: the mount's dynamic stiffness and loss angle against
+//! frequency, as a table and as an SVG with its CSV beside it (published
+//! together).
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+use clap::Args;
+use serde_json::json;
+
+use super::{args, work, Ctx};
+use crate::error::{bound, num, HemoptError};
+use crate::output::stdout::{emit, emit_json};
+use crate::output::Stage;
+
+/// `hemopt dynstiff`.
+#[derive(Debug, Args)]
+pub struct DynstiffArgs {
+    /// Displacement amplitude of the upper end (mm).
+    #[arg(long, allow_hyphen_values = true)]
+    pub amplitude_mm: f64,
+    /// Lowest frequency (Hz).
+    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
+    pub fmin: f64,
+    /// Highest frequency (Hz).
+    #[arg(long, default_value_t = 250.0, allow_hyphen_values = true)]
+    pub fmax: f64,
+    /// Number of frequencies (log-spaced).
+    #[arg(long, default_value_t = 60, allow_hyphen_values = true, value_parser = args::whole)]
+    pub points: u64,
+    /// SVG plot to write (the CSV goes beside it).
+    #[arg(
+        long,
+        default_value = "hemopt-out/dynstiff.svg",
+        allow_hyphen_values = true
+    )]
+    pub out: PathBuf,
+}
+
+/// Run `hemopt dynstiff`.
+pub fn run(ctx: &Ctx, a: &DynstiffArgs) -> Result<(), HemoptError> {
+    let amp_mm = args::open_closed("--amplitude-mm", a.amplitude_mm, 0.0, 10.0)?;
+    let fmin = args::open_closed("--fmin", a.fmin, 0.0, 1000.0)?;
+    let fmax = args::open_closed("--fmax", a.fmax, fmin, 2000.0).map_err(|_| {
+        args::input(
+            "--fmax",
+            format!(
+                "{} must exceed --fmin {} and be at most 2000",
+                num(a.fmax),
+                num(fmin)
+            ),
+        )
+    })?;
+    let points = args::count_in("--points", a.points, 1, 2000)?;
+    let hem = ctx.cfg.hem.params()?;
+    let csv_path = a.out.with_extension("csv");
+    if csv_path == a.out {
+        return Err(args::input(
+            "--out",
+            format!(
+                "{} ends in .csv: give the SVG's name, the CSV goes beside it",
+                a.out.display()
+            ),
+        ));
+    }
+    let settings = crate::dynstiff::DynStiffSettings::default();
+    ctx.admit(&work::dynstiff(points, &settings))?;
+    // Both files are checked and locked before the sweep, and published together.
+    let mut stage = Stage::files("--out", &[&a.out, &csv_path])?;
+    let freqs = crate::dynstiff::log_frequencies(fmin, fmax, points as usize);
+    let pts = crate::dynstiff::sweep(&hem, amp_mm * 1e-3, &freqs, &settings).map_err(|e| {
+        HemoptError::sim(e, &hemopt_core::hem::HEM_STATE_NAMES).in_run(
+            format!(
+                "dynamic stiffness of the mount at {} mm, {}–{} Hz",
+                num(amp_mm),
+                bound(fmin),
+                bound(fmax)
+            ),
+            None,
+            Some("check the mount's parameters".into()),
+        )
+    })?;
+    let svg_name = file_name(&a.out);
+    let csv_name = file_name(&csv_path);
+    stage.write(&svg_name, &crate::report::dynstiff::svg(amp_mm, &pts)?)?;
+    stage.write(&csv_name, &crate::report::dynstiff::csv(&pts)?)?;
+    stage.publish()?;
+    if ctx.json {
+        emit_json(&json!({
+            "amplitude_mm": amp_mm,
+            "points": pts,
+            "svg": a.out.display().to_string(),
+            "csv": csv_path.display().to_string(),
+        }))
+    } else {
+        let mut s = String::new();
+        let _ = writeln!(s, "{}", crate::report::dynstiff::title(amp_mm));
+        let _ = writeln!(
+            s,
+            "{:>10} {:>14} {:>10}",
+            "f (Hz)", "|K| (kN/m)", "loss (deg)"
+        );
+        for p in &pts {
+            let _ = writeln!(
+                s,
+                "{:>10.2} {:>14.1} {:>10.2}",
+                p.frequency_hz,
+                p.stiffness_n_per_m / 1e3,
+                p.loss_angle_deg
+            );
+        }
+        let _ = writeln!(s, "wrote {} and {}", a.out.display(), csv_path.display());
+        emit(&s)
+    }
+}
+
+fn file_name(p: &std::path::Path) -> String {
+    p.file_name()
+        .and_then(|n| n.to_str())
+        .unwrap_or_default()
+        .to_string()
+}

@@ -1,0 +1,91 @@
+//! `hemopt objective`: one objective evaluation, against the baseline design.
+
+use std::fmt::Write as _;
+
+use clap::Args;
+use hemopt_core::hem::DesignRatios;
+use hemopt_core::objective::improvement_percent;
+use serde_json::json;
+
+use super::{args, work, Ctx};
+use crate::error::{check_baseline, design_context, HemoptError, SpeedAt};
+use crate::models;
+use crate::output::stdout::{emit, emit_json};
+
+/// `hemopt objective`.
+#[derive(Debug, Args)]
+pub struct ObjectiveArgs {
+    /// Model number: 1, 2 or 3.
+    #[arg(long, allow_hyphen_values = true)]
+    pub model: i64,
+    /// Design ratios K_r,C_1,I_i,R_i,C_b, each in [0.5, 2].
+    #[arg(long, default_value = "1,1,1,1,1", allow_hyphen_values = true)]
+    pub ratios: String,
+}
+
+/// Run `hemopt objective`.
+pub fn run(ctx: &Ctx, a: &ObjectiveArgs) -> Result<(), HemoptError> {
+    let cfg = &ctx.cfg;
+    let kind = args::model(a.model)?;
+    let design = models::parse_ratios(&a.ratios)?;
+    let base = DesignRatios::baseline();
+    let runs = if design == base { 1.0 } else { 2.0 };
+    ctx.admit(&work::evaluations(cfg, kind, runs))?;
+    let profile = cfg.run_up.profile().ok().map(SpeedAt);
+    let eval = |d: &DesignRatios<f64>| {
+        models::evaluate(cfg, kind, d).map_err(|e| {
+            e.in_run(
+                format!(
+                    "model No. {}, {}",
+                    kind.number(),
+                    design_context(&d.values())
+                ),
+                profile,
+                crate::reproduce::hint(cfg),
+            )
+        })
+    };
+    let (e0, e) = if design == base {
+        let e = eval(&design)?;
+        (e, e)
+    } else {
+        let (r0, r1) = rayon::join(|| eval(&base), || eval(&design));
+        (r0?, r1?)
+    };
+    check_baseline(kind.number(), e0.objective)?;
+    let imp = improvement_percent(e0.objective, e.objective);
+    if ctx.json {
+        emit_json(&json!({
+            "model": kind.number(),
+            "ratios": design.values(),
+            "objective": e.objective,
+            "baseline_objective": e0.objective,
+            "improvement_percent": imp,
+            "signal": kind.objective_signal(),
+            "peak": e.peak,
+            "steps": e.stats.steps,
+            "rhs_evaluations": e.stats.rhs_evals,
+        }))
+    } else {
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "model No. {}: {}",
+            kind.number(),
+            kind.objective_signal()
+        );
+        let _ = writeln!(s, "ratios K_r,C_1,I_i,R_i,C_b = {:?}", design.values());
+        let _ = writeln!(
+            s,
+            "objective (band-limited mean square) = {:.6e}",
+            e.objective
+        );
+        let _ = writeln!(
+            s,
+            "baseline objective                   = {:.6e}",
+            e0.objective
+        );
+        let _ = writeln!(s, "improvement                          = {imp:.3} %");
+        emit(&s)
+    }
+}

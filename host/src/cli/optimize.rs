@@ -1,0 +1,81 @@
+//! `hemopt optimize`: Directed Tabu Search over the design on one model.
+
+use std::fmt::Write as _;
+
+use clap::Args;
+use hemopt_core::hem::N_DESIGN;
+
+use super::{args, work, Ctx};
+use crate::error::{check_baseline, design_context, HemoptError, SpeedAt};
+use crate::output::stdout::{emit, emit_json};
+
+/// `hemopt optimize`.
+#[derive(Debug, Args)]
+pub struct OptimizeArgs {
+    /// Model number: 1, 2 or 3.
+    #[arg(long, allow_hyphen_values = true)]
+    pub model: i64,
+    /// Objective evaluations (default: reproduce.budget of the configuration).
+    #[arg(long, allow_hyphen_values = true, value_parser = args::whole)]
+    pub budget: Option<u64>,
+    /// Seed (default: reproduce.seed of the configuration).
+    #[arg(long, allow_hyphen_values = true, value_parser = args::whole)]
+    pub seed: Option<u64>,
+}
+
+/// Run `hemopt optimize`.
+pub fn run(ctx: &Ctx, a: &OptimizeArgs) -> Result<(), HemoptError> {
+    let cfg = &ctx.cfg;
+    let kind = args::model(a.model)?;
+    let budget = args::count_in(
+        "--budget",
+        a.budget.unwrap_or(cfg.reproduce.budget),
+        1,
+        1_000_000,
+    )?;
+    let seed = a.seed.unwrap_or(cfg.reproduce.seed);
+    ctx.admit(&work::evaluations(cfg, kind, budget as f64 + 1.0))?;
+    let r = crate::study::optimize(cfg, kind, budget, seed, ctx.progress()).map_err(|e| {
+        e.in_run(
+            format!(
+                "optimizing model No. {} (baseline {})",
+                kind.number(),
+                design_context(&[1.0; N_DESIGN])
+            ),
+            cfg.run_up.profile().ok().map(SpeedAt),
+            crate::reproduce::hint(cfg),
+        )
+    })?;
+    check_baseline(r.model, r.baseline_objective)?;
+    if ctx.json {
+        let v = serde_json::to_value(&r).map_err(|e| HemoptError::Output {
+            path: "standard output".into(),
+            message: e.to_string(),
+        })?;
+        emit_json(&v)
+    } else {
+        let mut s = String::new();
+        let _ = writeln!(s, "model No. {}: {}", r.model, kind.objective_signal());
+        let _ = writeln!(s, "baseline objective {:.6e}", r.baseline_objective);
+        let _ = writeln!(
+            s,
+            "global optimum {:?}: objective {:.6e}, improvement {:.2} %",
+            r.global.ratios, r.global.objective, r.global.improvement_percent
+        );
+        for (k, l) in r.local_optima.iter().enumerate() {
+            let _ = writeln!(
+                s,
+                "  optimum {}: {:?} improvement {:.2} %",
+                k + 1,
+                l.ratios,
+                l.improvement_percent
+            );
+        }
+        let _ = writeln!(
+            s,
+            "{} evaluations, stopped: {}",
+            r.evaluations, r.termination
+        );
+        emit(&s)
+    }
+}

@@ -1,0 +1,78 @@
+//! `hemopt reproduce`: Fig. 3, Table I, Fig. 4 and `report.md`, published into
+//! one folder as a set with its `manifest.json`.
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+use clap::Args;
+use serde_json::json;
+
+use super::{args, work, Ctx};
+use crate::error::HemoptError;
+use crate::output::stdout::{emit, emit_json};
+use crate::output::Stage;
+
+/// `hemopt reproduce`.
+#[derive(Debug, Args)]
+pub struct ReproduceArgs {
+    /// Output directory.
+    #[arg(long, default_value = "hemopt-out", allow_hyphen_values = true)]
+    pub out: PathBuf,
+    /// Coarser settings (shorter run-up, smaller budgets, coarser grids).
+    #[arg(long)]
+    pub quick: bool,
+    /// Seed of the optimizations (default: reproduce.seed of the configuration).
+    #[arg(long, allow_hyphen_values = true, value_parser = args::whole)]
+    pub seed: Option<u64>,
+}
+
+/// Run `hemopt reproduce`.
+pub fn run(ctx: &Ctx, a: &ReproduceArgs) -> Result<(), HemoptError> {
+    let cfg = &ctx.cfg;
+    let opts = crate::reproduce::ReproduceOptions {
+        quick: a.quick,
+        seed: a.seed.unwrap_or(cfg.reproduce.seed),
+        progress: ctx.progress(),
+    };
+    let effective = if a.quick { cfg.quick() } else { cfg.clone() };
+    ctx.admit(&work::reproduce(&effective))?;
+    let command = format!(
+        "hemopt reproduce{} --seed {}",
+        if a.quick { " --quick" } else { "" },
+        opts.seed
+    );
+    let mut stage = Stage::folder("--out", &a.out, &command, &crate::reproduce::file_names())?;
+    let r = crate::reproduce::reproduce(cfg, &opts)?;
+    for (name, bytes) in crate::reproduce::files(cfg, &r)? {
+        stage.write(&name, &bytes)?;
+    }
+    stage.publish()?;
+    if ctx.json {
+        emit_json(&json!({
+            "out": a.out.display().to_string(),
+            "table1": r.table1,
+            "ranking": r.ranking,
+            "seed": r.seed,
+            "quick": r.quick,
+            "seconds": r.seconds,
+        }))
+    } else {
+        let mut s = format!(
+            "wrote Table I, Fig. 3, Fig. 4 and report.md to {} in {:.0} s\n",
+            a.out.display(),
+            r.seconds
+        );
+        for row in &r.table1.rows {
+            let _ = writeln!(
+                s,
+                "  model {} {:>2}: {:?} own {:.2} %, in model No. 1 {:.2} %",
+                row.model,
+                row.point,
+                row.ratios,
+                row.improvement_own_percent,
+                row.improvement_reference_percent
+            );
+        }
+        emit(&s)
+    }
+}

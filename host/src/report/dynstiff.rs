@@ -1,0 +1,71 @@
+//! The dynamic-stiffness sweep: an SVG (|K| and loss angle against frequency)
+//! and the CSV beside it.
+
+use crate::dynstiff::DynStiffPoint;
+use crate::error::HemoptError;
+use crate::plot::{render_svg, Panel, Series};
+use crate::report::csv::csv_bytes;
+
+/// The chart's title.
+pub fn title(amplitude_mm: f64) -> String {
+    format!("HEM dynamic stiffness, amplitude {amplitude_mm} mm")
+}
+
+/// The CSV of the sweep.
+pub fn csv(points: &[DynStiffPoint]) -> Result<Vec<u8>, HemoptError> {
+    let rows: Vec<Vec<f64>> = points
+        .iter()
+        .map(|p| {
+            vec![
+                p.frequency_hz,
+                p.stiffness_n_per_m,
+                p.loss_angle_deg,
+                p.storage_n_per_m,
+                p.loss_n_per_m,
+            ]
+        })
+        .collect();
+    csv_bytes(
+        &[
+            "frequency_hz",
+            "stiffness_n_per_m",
+            "loss_angle_deg",
+            "storage_n_per_m",
+            "loss_n_per_m",
+        ],
+        &rows,
+    )
+}
+
+/// The SVG of the sweep.
+pub fn svg(amplitude_mm: f64, points: &[DynStiffPoint]) -> Result<Vec<u8>, HemoptError> {
+    let panels = [
+        Panel {
+            title: title(amplitude_mm),
+            x_label: "frequency (Hz)".into(),
+            y_label: "|K| (kN/m)".into(),
+            log_x: true,
+            series: vec![Series {
+                name: format!("{amplitude_mm} mm"),
+                points: points
+                    .iter()
+                    .map(|p| (p.frequency_hz, p.stiffness_n_per_m / 1e3))
+                    .collect(),
+            }],
+        },
+        Panel {
+            title: "loss angle".into(),
+            x_label: "frequency (Hz)".into(),
+            y_label: "loss angle (deg)".into(),
+            log_x: true,
+            series: vec![Series {
+                name: format!("{amplitude_mm} mm"),
+                points: points
+                    .iter()
+                    .map(|p| (p.frequency_hz, p.loss_angle_deg))
+                    .collect(),
+            }],
+        },
+    ];
+    Ok(render_svg(&panels)?.into_bytes())
+}
