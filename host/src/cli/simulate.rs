@@ -1,0 +1,128 @@
+//! `hemopt simulate`: a time series of one model into a CSV file, streamed row
+//! by row ([`RowSink`]) and published when complete.
+
+use clap::Args;
+use hemopt_core::excitation::SpeedProfile;
+use hemopt_core::objective::Window;
+use serde_json::json;
+
+use super::{args, work, Ctx};
+use crate::error::{bound, design_context, num, HemoptError, SpeedAt};
+use crate::models;
+use crate::output::stdout::{emit, emit_json};
+use crate::output::RowSink;
+
+/// `hemopt simulate`.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    /// Model number: 1, 2 or 3.
+    #[arg(long, allow_hyphen_values = true)]
+    pub model: i64,
+    /// Constant engine speed (rpm); without it, the configured run-up.
+    #[arg(long, conflicts_with = "run_up", allow_hyphen_values = true)]
+    pub rpm: Option<f64>,
+    /// The configured run-up (the default).
+    #[arg(long)]
+    pub run_up: bool,
+    /// Duration at constant speed (s), with --rpm only (default 1).
+    #[arg(long, conflicts_with = "run_up", allow_hyphen_values = true)]
+    pub duration: Option<f64>,
+    /// Design ratios K_r,C_1,I_i,R_i,C_b, each in [0.5, 2].
+    #[arg(long, default_value = "1,1,1,1,1", allow_hyphen_values = true)]
+    pub ratios: String,
+    /// CSV file to write.
+    #[arg(long, allow_hyphen_values = true)]
+    pub out: std::path::PathBuf,
+}
+
+/// The longest simulation at constant speed (s).
+pub const MAX_DURATION_S: f64 = 600.0;
+
+/// Run `hemopt simulate`.
+pub fn run(ctx: &Ctx, a: &SimulateArgs) -> Result<(), HemoptError> {
+    let cfg = &ctx.cfg;
+    let kind = args::model(a.model)?;
+    let design = models::parse_ratios(&a.ratios)?;
+    let (profile, window) = match a.rpm {
+        Some(rpm) => {
+            let p = SpeedProfile::constant(rpm).map_err(|_| {
+                args::input(
+                    "--rpm",
+                    format!("{} is out of range: allowed (0, 20000]", num(rpm)),
+                )
+            })?;
+            let d =
+                args::open_closed("--duration", a.duration.unwrap_or(1.0), 0.0, MAX_DURATION_S)?;
+            let w = Window::new(
+                cfg.objective.sample_rate_hz,
+                cfg.objective.cutoff_hz,
+                0.0,
+                d,
+            )
+            .map_err(|e| match e.field {
+                "objective.t_start" => args::input(
+                    "--duration",
+                    format!(
+                        "{} is shorter than one sample: allowed [{}, {}]",
+                        num(d),
+                        bound(1.0 / cfg.objective.sample_rate_hz),
+                        num(MAX_DURATION_S)
+                    ),
+                ),
+                _ => e.into(),
+            })?;
+            (p, w)
+        }
+        None => {
+            if let Some(d) = a.duration {
+                return Err(args::input(
+                    "--duration",
+                    format!(
+                        "{} s is a duration at constant speed and needs --rpm; the run-up lasts run_up.t_settle_s + run_up.t_ramp_s = {} s",
+                        num(d),
+                        num(work::run_up_seconds(cfg))
+                    ),
+                ));
+            }
+            (cfg.run_up.profile()?, cfg.window()?)
+        }
+    };
+    let seconds = window.t_end();
+    let w = work::simulations(
+        cfg,
+        kind,
+        1.0,
+        seconds,
+        "shorten the run or change that setting",
+    );
+    ctx.admit(&w)?;
+    let mut sink = RowSink::open("--out", &a.out)?;
+    let fail = |e: HemoptError| {
+        e.in_run(
+            format!(
+                "model No. {}, {}",
+                kind.number(),
+                design_context(&design.values())
+            ),
+            Some(SpeedAt(profile)),
+            crate::reproduce::hint(cfg),
+        )
+    };
+    // Rows go to the file as they are computed (every model streams).
+    let header = models::series::columns(kind);
+    sink.header(&header)?;
+    models::series::simulate(cfg, kind, &design, profile, &window, |r| sink.push(r))
+        .map_err(fail)?;
+    let rows = sink.finish()?;
+    if ctx.json {
+        emit_json(&json!({
+            "model": kind.number(),
+            "ratios": design.values(),
+            "out": a.out.display().to_string(),
+            "samples": rows,
+            "columns": header,
+        }))
+    } else {
+        emit(&format!("wrote {rows} samples to {}\n", a.out.display()))
+    }
+}
