@@ -37,7 +37,7 @@
 //! quadrature (here: the horizontal force and the crank-axis torque) and is kept.
 //!
 //! The coefficients are reported in the paper's frame (x vertical, y longitudinal,
-//! z lateral; see [`crate::vehicle::nvh_to_paper`]) and act at the engine CG.
+//! z lateral; see `vehicle::nvh_to_paper`) and act at the engine CG.
 
 use hemopt_core::excitation::{OrderCoeffs, Phase};
 use serde::{Deserialize, Serialize};

@@ -1,9 +1,31 @@
 //! # hemopt
 //!
-//! The host side of hemopt: vehicle models No. 1 and No. 2, the V-4 engine
-//! excitation, configuration, the Directed Tabu Search driver, the paper's studies
-//! and reports. The mount, integrators, model No. 3 and the optimizer's state
-//! machine live in [`hemopt_core`].
+//! The host side of hemopt. The mount, the integrators, model No. 3, the objectives
+//! and the optimizer's state machine live in [`hemopt_core`]; this crate adds what
+//! needs `std`.
+//!
+//! ## Modules, bottom to top
+//!
+//! - [`engine`]: the V-4 engine's excitation coefficients of eq. (11) from geometry;
+//! - [`vehicle`]: models No. 1 and No. 2 (structure, dynamics, analytic Jacobian and
+//!   the structured Rosenbrock solve);
+//! - [`error`]: the host's error type, exit statuses and messages in the user's terms;
+//! - [`output`]: output files staged, locked and published whole; stdout that a
+//!   closed pipe cannot break;
+//! - [`config`]: the TOML configuration over the built-in defaults, validated;
+//! - [`models`]: the model registry — configuration × model × design → a model with
+//!   its integrator; objectives, the cached baseline, streamed time series;
+//! - [`dynstiff`], [`modes`]: the mount on a shaker; natural frequencies of the
+//!   linearized vehicle models;
+//! - [`dts_driver`], [`dtsbench`]: the core's DTS driven in parallel batches; DTS on
+//!   the classical test functions;
+//! - [`study`], [`reproduce`]: the paper's parameter study, optimizations, Table I
+//!   and Fig. 4 (computation only);
+//! - [`plot`], [`report`]: SVG plots; Markdown/CSV/JSON rendering of every document;
+//! - [`cli`]: the `hemopt` command line, one file per command (parse → call the
+//!   domain → render).
+//!
+//! Each module imports only modules above it in this list (and the core).
 
 pub mod cli;
 pub mod config;

@@ -1,7 +1,7 @@
 //! `hemopt reproduce`, the computing: the parameter study of Fig. 3, the
 //! optimizations and transfers of Table I, the run-up curves of Fig. 4. The
-//! documents are rendered by [`crate::report`] and published by the command
-//! line ([`crate::cli`]) as one set.
+//! documents are rendered by `report` and published by the command line as one
+//! set.
 
 use hemopt_core::hem::{DesignRatios, N_DESIGN};
 use hemopt_core::objective::improvement_percent;
@@ -11,7 +11,6 @@ use serde::Serialize;
 use crate::config::{Config, Method};
 use crate::error::{design_context, integrator_hint, HemoptError, SpeedAt};
 use crate::models::{self, ModelKind};
-use crate::report::FileSet;
 use crate::study::{self, Influence, StudyCurve, StudySettings};
 
 /// One row of Table I.
@@ -289,29 +288,8 @@ pub fn fig4(cfg: &Config, t: &Table1) -> Result<Fig4, HemoptError> {
     Ok(Fig4 { designs, curves })
 }
 
-/// Every file name a reproduction may write (checked at the destination first).
-pub fn file_names() -> Vec<String> {
-    let mut v = crate::report::fig3::names();
-    v.extend(crate::report::table1::names());
-    v.extend(crate::report::fig4::names());
-    v.push("report.md".into());
-    v
-}
-
-/// The documents of a reproduction: Fig. 3, Table I, Fig. 4 and `report.md`.
-pub fn files(cfg: &Config, r: &Reproduction) -> Result<FileSet, HemoptError> {
-    let cfg = if r.quick { cfg.quick() } else { cfg.clone() };
-    let mut out = crate::report::fig3::files(&r.curves, &r.ranking)?;
-    out.extend(crate::report::table1::files(&r.table1)?);
-    out.extend(crate::report::fig4::files(&r.fig4)?);
-    out.push((
-        "report.md".into(),
-        crate::report::markdown::report(&cfg, r).into_bytes(),
-    ));
-    Ok(out)
-}
-
-/// Run the whole study (the computing only; [`files`] renders it).
+/// Run the whole study (the computing only; `report::reproduction_files` renders
+/// it).
 pub fn reproduce(cfg: &Config, opts: &ReproduceOptions) -> Result<Reproduction, HemoptError> {
     let cfg = if opts.quick { cfg.quick() } else { cfg.clone() };
     let start = std::time::Instant::now();

@@ -36,7 +36,7 @@ pub use tableau::RosenbrockMethod;
 use crate::error::OdeError;
 use crate::real::Real;
 
-/// Work counters of an integrator (cumulative until [`Integrator::reset`]).
+/// Work counters of an integrator (cumulative until [`Work::reset`]).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Stats {

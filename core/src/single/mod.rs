@@ -9,7 +9,7 @@
 //! The model's analytic Jacobian comes from the mount's partial derivatives
 //! ([`HemParams::fluid_derivatives_and_partials`]); [`SingleSolve`] (`solve.rs`)
 //! solves its Rosenbrock systems by structured elimination. Model No. 3 on an ECU
-//! is this model with [`Rosenbrock`](crate::ode::Rosenbrock) at a fixed step
+//! is this model with [`Rosenbrock`] at a fixed step
 //! through [`SingleSolve`] ([`ecu_integrator`]).
 
 mod solve;

@@ -41,9 +41,14 @@ pub fn run(ctx: &Ctx, a: &ReproduceArgs) -> Result<(), HemoptError> {
         if a.quick { " --quick" } else { "" },
         opts.seed
     );
-    let mut stage = Stage::folder("--out", &a.out, &command, &crate::reproduce::file_names())?;
+    let mut stage = Stage::folder(
+        "--out",
+        &a.out,
+        &command,
+        &crate::report::reproduction_file_names(),
+    )?;
     let r = crate::reproduce::reproduce(cfg, &opts)?;
-    for (name, bytes) in crate::reproduce::files(cfg, &r)? {
+    for (name, bytes) in crate::report::reproduction_files(cfg, &r)? {
         stage.write(&name, &bytes)?;
     }
     stage.publish()?;

@@ -7,7 +7,8 @@
 //! - [`fig4`]: the run-up response of the optimized designs (SVG, CSV);
 //! - [`markdown`]: `report.md`, the reproduction against the paper;
 //! - [`dynstiff`]: the dynamic-stiffness sweep (SVG, CSV);
-//! - [`csv`]: CSV documents of numbers.
+//! - [`csv`]: CSV documents of numbers;
+//! - [`reproduction_files`]: every document of `hemopt reproduce` as one set.
 
 pub mod csv;
 pub mod dynstiff;
@@ -16,5 +17,28 @@ pub mod fig4;
 pub mod markdown;
 pub mod table1;
 
+use crate::config::Config;
+use crate::error::HemoptError;
+use crate::reproduce::Reproduction;
+
 /// Files to publish: name and contents.
 pub type FileSet = Vec<(String, Vec<u8>)>;
+
+/// Every file name a reproduction may write (checked at the destination first).
+pub fn reproduction_file_names() -> Vec<String> {
+    let mut v = fig3::names();
+    v.extend(table1::names());
+    v.extend(fig4::names());
+    v.push("report.md".into());
+    v
+}
+
+/// The documents of a reproduction: Fig. 3, Table I, Fig. 4 and `report.md`.
+pub fn reproduction_files(cfg: &Config, r: &Reproduction) -> Result<FileSet, HemoptError> {
+    let cfg = if r.quick { cfg.quick() } else { cfg.clone() };
+    let mut out = fig3::files(&r.curves, &r.ranking)?;
+    out.extend(table1::files(&r.table1)?);
+    out.extend(fig4::files(&r.fig4)?);
+    out.push(("report.md".into(), markdown::report(&cfg, r).into_bytes()));
+    Ok(out)
+}

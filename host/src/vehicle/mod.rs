@@ -15,7 +15,7 @@
 //!
 //! Both models share one assembly: the mechanical part is linear, written once as
 //! mass, stiffness and damping matrices over the mechanical coordinates; each mount
-//! adds its fluid state (core [`HemParams`], eqs. (1)–(9)) driven by the axial
+//! adds its fluid state (core [`HemParams`](hemopt_core::hem::HemParams), eqs. (1)–(9)) driven by the axial
 //! compression. The engine's rotational equations keep the gyroscopic term of the
 //! full inertia tensor.
 //!
