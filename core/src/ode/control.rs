@@ -20,13 +20,13 @@ pub struct Tolerances<R: Real, const N: usize> {
 }
 
 impl<R: Real, const N: usize> Tolerances<R, N> {
-    /// `rtol` (> 0) with per-state absolute tolerances `atol` (≥ 0, in each state's
-    /// unit), steps in `[h_min, h_max]` (s, 0 < h_min ≤ h_max), at most 10⁷ steps per
+    /// `rtol` (> 0) with per-state absolute tolerances `atol` (finite, ≥ 0, in each
+    /// state's unit), steps in `[h_min, h_max]` (s, 0 < h_min ≤ h_max), at most 10⁷ steps per
     /// [`Integrator::advance`](super::Integrator::advance) call.
     pub fn new(rtol: R, atol: [R; N], h_min: R, h_max: R) -> Result<Self, ParamError> {
         ParamError::check("integrator.rtol", rtol.to_f64(), 0.0, 1e12, true)?;
         for a in atol.iter() {
-            ParamError::check("integrator.atol", a.to_f64(), 0.0, 1e30, false)?;
+            ParamError::check("integrator.atol", a.to_f64(), 0.0, f64::MAX, false)?;
         }
         ParamError::check("integrator.h_min", h_min.to_f64(), 0.0, 1e6, true)?;
         ParamError::check(
