@@ -405,3 +405,43 @@ fn dynstiff_writes_neither_file_when_the_csv_cannot_be_written() {
     assert!(line.contains("--out") && line.contains("d.csv"), "{line}");
     assert_eq!(names(&snapshot(dir.path())), ["d.csv"]);
 }
+
+#[test]
+fn a_failed_run_removes_the_folders_it_created_for_its_output() {
+    let dir = tempfile::tempdir().unwrap();
+    write(
+        dir.path(),
+        "div.toml",
+        "[integrator]\nmethod = \"rk4\"\nrk4_step_s = 1e-2\n[run_up]\nt_ramp_s = 0.08\nt_settle_s = 0.02\n",
+    );
+    for args in [
+        &[
+            "--config",
+            "div.toml",
+            "simulate",
+            "--model",
+            "1",
+            "--out",
+            "new/deeper/o.csv",
+        ][..],
+        &[
+            "--config",
+            "div.toml",
+            "simulate",
+            "--model",
+            "3",
+            "--out",
+            "new/deeper/o.csv",
+        ][..],
+        &["--config", "div.toml", "objective", "--model", "3"][..],
+    ] {
+        let out = hemopt(dir.path(), args);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {}", stderr(&out));
+        let line = one_line(&stderr(&out)).to_string();
+        assert!(
+            line.contains("model No.") && line.contains("rk4_step_s"),
+            "{line}"
+        );
+        assert_eq!(names(&snapshot(dir.path())), ["div.toml"], "{args:?}");
+    }
+}

@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 use clap::Args;
 
 use super::{args, work, Ctx};
-use crate::error::{num, HemoptError};
+use crate::error::HemoptError;
 use crate::output::stdout::{emit, emit_json};
 
 /// `hemopt dts-bench`.
@@ -78,6 +78,6 @@ pub fn run(ctx: &Ctx, a: &DtsBenchArgs) -> Result<(), HemoptError> {
         "  evaluations per run      mean {:.1}",
         r.mean_total_evaluations
     );
-    let _ = writeln!(s, "  error |f_best - f*|      mean {}", num(r.mean_error));
+    let _ = writeln!(s, "  error |f_best - f*|      mean {:.3e}", r.mean_error);
     emit(&s)
 }

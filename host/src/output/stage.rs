@@ -69,8 +69,8 @@ pub struct Stage {
     /// Staged files: name and size.
     staged: Vec<(String, u64)>,
     done: bool,
-    // Dropped after the staging folder is gone (fields drop in order after
-    // `Drop::drop`).
+    /// The locks of the destinations, released last on success and first on
+    /// failure.
     _locks: Vec<Lock>,
 }
 
@@ -472,7 +472,10 @@ impl Drop for Stage {
         if self.done {
             return;
         }
-        // Not published: take away what this run made. The locks go after (fields).
+        // Not published: take away what this run made. The locks first (their
+        // files sit in the folders this run may have created), then the staging
+        // folder and the created folders, newest first.
+        self._locks.clear();
         let mut reg = cleanup::hold();
         let _ = std::fs::remove_dir_all(&self.staging);
         reg.forget(self.staging_token);
