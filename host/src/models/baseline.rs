@@ -84,12 +84,19 @@ pub fn baseline(cfg: &Config, kind: ModelKind) -> Result<Evaluation, HemoptError
     Ok(e)
 }
 
+/// Write the entry beside its place and rename it there (readers see a whole
+/// file or none); a failed write removes what it left.
 fn store(path: &std::path::Path, entry: &Entry) -> std::io::Result<()> {
     let dir = path.parent().unwrap_or(std::path::Path::new("."));
     std::fs::create_dir_all(dir)?;
     let bytes = serde_json::to_vec(entry).map_err(std::io::Error::other)?;
-    let mut tmp = tempfile::NamedTempFile::new_in(dir)?;
-    tmp.write_all(&bytes)?;
-    tmp.persist(path).map_err(|e| e.error)?;
-    Ok(())
+    let tmp = path.with_extension(format!("tmp{}", std::process::id()));
+    let written = std::fs::File::create(&tmp)
+        .and_then(|mut f| f.write_all(&bytes).and_then(|()| f.sync_all()))
+        .and_then(|()| std::fs::rename(&tmp, path));
+    if written.is_err() {
+        // Nothing else to do with a cache file that could not be written.
+        std::fs::remove_file(&tmp).ok();
+    }
+    written
 }
