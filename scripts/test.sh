@@ -5,8 +5,14 @@ cd "$(dirname "$0")/.."
 
 scripts/setup.sh
 
+echo "== rust-version: the toolchain is the declared one"
 msrv="$(sed -n 's/^rust-version *= *"\([0-9.]*\)".*/\1/p' Cargo.toml | head -n 1)"
-
+channel="$(sed -n 's/^channel *= *"\(.*\)".*/\1/p' rust-toolchain.toml | head -n 1)"
+if [ "$msrv" != "$channel" ]; then
+  echo "rust-version $msrv (Cargo.toml) differs from the toolchain $channel (rust-toolchain.toml)" >&2
+  exit 1
+fi
+rustc --version
 echo "== format"
 cargo fmt --all -- --check
 echo "== clippy (warnings are errors)"
@@ -25,9 +31,6 @@ for t in thumbv6m-none-eabi riscv32imac-unknown-none-elf; do
   cargo build -p hemopt-core --target "$t"
   cargo build -p hemopt-core --target "$t" --features micromath
 done
-echo "== rust-version $msrv: the workspace and the firmware build with it"
-CARGO_TARGET_DIR=target/msrv cargo "+$msrv" check --workspace --all-targets
-CARGO_TARGET_DIR=target/msrv cargo "+$msrv" check -p hemopt-core -p hemopt-firmware-sim --target thumbv7em-none-eabihf
 echo "== tests"
 cargo test --workspace
 cargo test -p hemopt-core --features micromath --lib real::

@@ -206,6 +206,12 @@ fn cases() -> Vec<Case> {
             "0",
         ),
         cli(
+            "lowest frequency below a millihertz",
+            &["dynstiff", "--amplitude-mm", "1", "--fmin", "1e-300"],
+            "--fmin",
+            "1e-300",
+        ),
+        cli(
             "highest below lowest frequency",
             &[
                 "dynstiff",

@@ -29,6 +29,23 @@ pub fn open_closed(field: &str, v: f64, lo: f64, hi: f64) -> Result<f64, HemoptE
     }
 }
 
+/// `v` in `[lo, hi]`, finite.
+pub fn closed(field: &str, v: f64, lo: f64, hi: f64) -> Result<f64, HemoptError> {
+    if v.is_finite() && v >= lo && v <= hi {
+        Ok(v)
+    } else {
+        Err(input(
+            field,
+            format!(
+                "{} is out of range: allowed [{}, {}]",
+                num(v),
+                bound(lo),
+                bound(hi)
+            ),
+        ))
+    }
+}
+
 /// A count `v` in `[lo, hi]`.
 pub fn count_in(field: &str, v: u64, lo: u64, hi: u64) -> Result<u64, HemoptError> {
     if (lo..=hi).contains(&v) {

@@ -37,10 +37,15 @@ pub struct DynstiffArgs {
     pub out: PathBuf,
 }
 
+/// The lowest frequency of a sweep (Hz).
+pub const MIN_FREQUENCY_HZ: f64 = 1e-3;
+
 /// Run `hemopt dynstiff`.
 pub fn run(ctx: &Ctx, a: &DynstiffArgs) -> Result<(), HemoptError> {
     let amp_mm = args::open_closed("--amplitude-mm", a.amplitude_mm, 0.0, 10.0)?;
-    let fmin = args::open_closed("--fmin", a.fmin, 0.0, 1000.0)?;
+    // Down to a quasi-static 1 mHz: below, the first harmonic is the static
+    // stiffness, and periods of 1e300 s only overflow the integrator's time.
+    let fmin = args::closed("--fmin", a.fmin, MIN_FREQUENCY_HZ, 1000.0)?;
     let fmax = args::open_closed("--fmax", a.fmax, fmin, 2000.0).map_err(|_| {
         args::input(
             "--fmax",

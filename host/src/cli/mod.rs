@@ -2,8 +2,8 @@
 //! arguments, calling the domain and rendering the answer.
 //!
 //! The grammar, for every command (the reference is `docs/cli.md`; the firm
-//! contract is the command-line table of the architecture, reproduced in the
-//! README):
+//! contract is the command-line table of the shared architecture,
+//! `../shared/design/architecture.md`):
 //!
 //! - `--config FILE` (once) puts a TOML file over the built-in configuration;
 //!   `--json` prints one JSON document on standard output and nothing else,

@@ -433,7 +433,19 @@ impl Stage {
                 match std::fs::symlink_metadata(dir) {
                     Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
                         // A new folder: the staging folder, whole, with its manifest.
-                        return std::fs::rename(&self.staging, dir).map_err(|e| write_err(dir, e));
+                        match std::fs::rename(&self.staging, dir) {
+                            Ok(()) => return Ok(()),
+                            // Someone made the folder meanwhile (e.g. another
+                            // command's file into it): publish into it instead.
+                            Err(e)
+                                if matches!(
+                                    e.kind(),
+                                    std::io::ErrorKind::DirectoryNotEmpty
+                                        | std::io::ErrorKind::AlreadyExists
+                                ) && std::fs::symlink_metadata(dir)
+                                    .is_ok_and(|m| m.file_type().is_dir()) => {}
+                            Err(e) => return Err(write_err(dir, e)),
+                        }
                     }
                     Ok(m) if m.file_type().is_dir() => {}
                     Ok(m) => {

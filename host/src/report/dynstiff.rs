@@ -2,13 +2,13 @@
 //! and the CSV beside it.
 
 use crate::dynstiff::DynStiffPoint;
-use crate::error::HemoptError;
+use crate::error::{num, HemoptError};
 use crate::plot::{render_svg, Panel, Series};
 use crate::report::csv::csv_bytes;
 
 /// The chart's title.
 pub fn title(amplitude_mm: f64) -> String {
-    format!("HEM dynamic stiffness, amplitude {amplitude_mm} mm")
+    format!("HEM dynamic stiffness, amplitude {} mm", num(amplitude_mm))
 }
 
 /// The CSV of the sweep.
@@ -46,7 +46,7 @@ pub fn svg(amplitude_mm: f64, points: &[DynStiffPoint]) -> Result<Vec<u8>, Hemop
             y_label: "|K| (kN/m)".into(),
             log_x: true,
             series: vec![Series {
-                name: format!("{amplitude_mm} mm"),
+                name: format!("{} mm", num(amplitude_mm)),
                 points: points
                     .iter()
                     .map(|p| (p.frequency_hz, p.stiffness_n_per_m / 1e3))
@@ -59,7 +59,7 @@ pub fn svg(amplitude_mm: f64, points: &[DynStiffPoint]) -> Result<Vec<u8>, Hemop
             y_label: "loss angle (deg)".into(),
             log_x: true,
             series: vec![Series {
-                name: format!("{amplitude_mm} mm"),
+                name: format!("{} mm", num(amplitude_mm)),
                 points: points
                     .iter()
                     .map(|p| (p.frequency_hz, p.loss_angle_deg))
