@@ -49,6 +49,11 @@ pub trait Real:
     fn of_usize(n: usize) -> Self {
         Self::of(n as f64)
     }
+    /// `n · 2⁻⁵³` for `n < 2⁵³` (a uniform draw in `[0, 1]` from 53 random bits),
+    /// rounded once to `Self`. The `f32` version converts `n` directly (scaling by
+    /// a power of two is exact), the same value as through `f64` without software
+    /// double precision on a single-precision FPU.
+    fn of_u53_fraction(n: u64) -> Self;
 
     /// Absolute value.
     fn abs(self) -> Self;
@@ -120,6 +125,9 @@ impl Real for f64 {
     fn of(x: f64) -> Self {
         x
     }
+    fn of_u53_fraction(n: u64) -> Self {
+        (n as f64) * (1.0 / 9_007_199_254_740_992.0)
+    }
     fn to_f64(self) -> f64 {
         self
     }
@@ -167,6 +175,9 @@ impl Real for f32 {
     const PI: Self = core::f32::consts::PI;
     fn of(x: f64) -> Self {
         x as f32
+    }
+    fn of_u53_fraction(n: u64) -> Self {
+        (n as f32) * (1.0 / 9_007_199_254_740_992.0)
     }
     fn to_f64(self) -> f64 {
         f64::from(self)
@@ -218,6 +229,9 @@ impl Real for f32 {
     const PI: Self = core::f32::consts::PI;
     fn of(x: f64) -> Self {
         x as f32
+    }
+    fn of_u53_fraction(n: u64) -> Self {
+        (n as f32) * (1.0 / 9_007_199_254_740_992.0)
     }
     fn to_f64(self) -> f64 {
         f64::from(self)
@@ -337,6 +351,25 @@ mod tests {
             worst = worst.max((a - b).abs() / b.abs().max(floor));
         }
         worst
+    }
+
+    #[test]
+    fn f32_unit_fraction_is_the_f64_value_rounded_once() {
+        // Edges (0, one below and at each rounding tie of the top bits, 2^53 − 1)
+        // and a spread of values from a linear congruential sequence.
+        let mut ns = std::vec![0u64, 1, (1 << 29) - 1, 1 << 29, (1 << 29) + 1, (1 << 53) - 1];
+        ns.extend([(1u64 << 30) | (1 << 5), (3u64 << 40) | (1 << 16), (1u64 << 52) | (1 << 28)]);
+        let mut x: u64 = 0x9e37_79b9_7f4a_7c15;
+        for _ in 0..20_000 {
+            x = x.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+            ns.push(x >> 11);
+        }
+        for n in ns {
+            let via_f64 = <f64 as Real>::of_u53_fraction(n) as f32;
+            let direct = <f32 as Real>::of_u53_fraction(n);
+            assert_eq!(direct.to_bits(), via_f64.to_bits(), "n = {n}");
+            assert!((0.0..=1.0).contains(&direct));
+        }
     }
 
     #[test]

@@ -25,9 +25,12 @@ pub mod status {
     pub const EXCEPTION: i32 = 4;
 }
 
-/// `1.2340000e2/0x42f6e979`: eight significant digits (within one unit of the
-/// last) and the exact bits. Written here rather than with `{:e}`, whose exact
-/// decimal conversion would more than double the program's code.
+/// `1.234000e2/0x42f6e979`: seven significant digits and the exact bits. The
+/// decimal is for a reader and is found in `f32` arithmetic (each scaling by ten
+/// rounds, so the last digit may be off by a few units); a checker compares the
+/// bits. Written here rather than with `{:e}`, whose exact decimal conversion
+/// would more than double the program's code, and in `f32` so that the program
+/// links no software double-precision arithmetic.
 struct Bits(f32);
 
 impl Display for Bits {
@@ -50,11 +53,14 @@ impl Display for Bits {
             return write!(f, "{sign}{name}/0x{bits:08x}");
         }
         let sign = if x < 0.0 { "-" } else { "" };
-        let mut d = f64::from(x);
-        if d < 0.0 {
-            d = -d;
-        }
+        let mut d = if x < 0.0 { -x } else { x };
         let mut e: i32 = 0;
+        // Subnormals first brought into the normal range, where 1/10 scalings
+        // stay exact to half an ulp each.
+        while d < 1e-30 {
+            d *= 1e10;
+            e -= 10;
+        }
         while d >= 10.0 {
             d /= 10.0;
             e += 1;
@@ -63,16 +69,16 @@ impl Display for Bits {
             d *= 10.0;
             e -= 1;
         }
-        let mut digits = (d * 1e7 + 0.5) as u64;
-        if digits >= 100_000_000 {
+        let mut digits = (d * 1e6 + 0.5) as u32;
+        if digits >= 10_000_000 {
             digits /= 10;
             e += 1;
         }
         write!(
             f,
-            "{sign}{}.{:07}e{e}/0x{bits:08x}",
-            digits / 10_000_000,
-            digits % 10_000_000
+            "{sign}{}.{:06}e{e}/0x{bits:08x}",
+            digits / 1_000_000,
+            digits % 1_000_000
         )
     }
 }

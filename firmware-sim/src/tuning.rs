@@ -43,12 +43,18 @@ where
     R: Real,
     F: FnMut(&[R; N_DESIGN]) -> Option<R>,
 {
-    let mut dts = OnBoardDts::<R>::with_seed(
+    // The search is used where it was built, inside its `Result`: moving it out
+    // would put a second copy of its 2.6 KiB state on the firmware's stack.
+    let mut built = OnBoardDts::<R>::with_seed(
         [R::of(RATIO_MIN); N_DESIGN],
         [R::of(RATIO_MAX); N_DESIGN],
         config(budget),
         seed,
-    )?;
+    );
+    let dts = match &mut built {
+        Ok(dts) => dts,
+        Err(e) => return Err(*e),
+    };
     let mut failures = 0;
     let termination = loop {
         match dts.next_batch() {

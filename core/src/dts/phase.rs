@@ -100,10 +100,9 @@ pub(super) fn clamp01<R: Real>(v: R) -> R {
     R::clamp_to(v, R::ZERO, R::ONE)
 }
 
-/// A uniform draw in `[0, 1)`: 53 random bits in f64, then rounded to `R`.
+/// A uniform draw in `[0, 1)`: 53 random bits, rounded once to `R`.
 pub(super) fn uniform<R: Real, G: RngCore>(rng: &mut G) -> R {
-    let u = (rng.next_u64() >> 11) as f64 * (1.0 / 9_007_199_254_740_992.0);
-    R::of(u)
+    R::of_u53_fraction(rng.next_u64() >> 11)
 }
 
 /// `+1` or `−1` with equal probability.
