@@ -357,8 +357,19 @@ mod tests {
     fn f32_unit_fraction_is_the_f64_value_rounded_once() {
         // Edges (0, one below and at each rounding tie of the top bits, 2^53 − 1)
         // and a spread of values from a linear congruential sequence.
-        let mut ns = std::vec![0u64, 1, (1 << 29) - 1, 1 << 29, (1 << 29) + 1, (1 << 53) - 1];
-        ns.extend([(1u64 << 30) | (1 << 5), (3u64 << 40) | (1 << 16), (1u64 << 52) | (1 << 28)]);
+        let mut ns = std::vec![
+            0u64,
+            1,
+            (1 << 29) - 1,
+            1 << 29,
+            (1 << 29) + 1,
+            (1 << 53) - 1
+        ];
+        ns.extend([
+            (1u64 << 30) | (1 << 5),
+            (3u64 << 40) | (1 << 16),
+            (1u64 << 52) | (1 << 28),
+        ]);
         let mut x: u64 = 0x9e37_79b9_7f4a_7c15;
         for _ in 0..20_000 {
             x = x.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
