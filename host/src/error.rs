@@ -269,11 +269,40 @@ fn describe(message: &str, span: &Option<(usize, usize)>, text: &str) -> String 
         .find(|&i| text.is_char_boundary(i))
         .unwrap_or(0);
     let before = text.get(..start).unwrap_or("");
-    let line_no = before.matches('\n').count() + 1;
+    let mut line_no = before.matches('\n').count() + 1;
+    // A table read key by key (`[hem]`) reports an unknown key at its header:
+    // point at the key's own line.
+    if let Some(name) = first
+        .strip_prefix("unknown field `")
+        .and_then(|r| r.split_once('`'))
+        .map(|(n, _)| n)
+    {
+        if let Some(l) = key_line_below(text, line_no, name) {
+            line_no = l;
+        }
+    }
     match key_at(text, line_no) {
         Some(key) => format!("{key}: {first} (line {line_no})"),
         None => format!("{first} (line {line_no})"),
     }
+}
+
+/// The line (from 1) after the header on line `header_line` that sets `name`,
+/// before the next header.
+fn key_line_below(text: &str, header_line: usize, name: &str) -> Option<usize> {
+    let header = text.lines().nth(header_line.checked_sub(1)?)?.trim();
+    if !header.starts_with('[') {
+        return None;
+    }
+    text.lines()
+        .enumerate()
+        .skip(header_line)
+        .take_while(|(_, l)| !l.trim_start().starts_with('['))
+        .find(|(_, l)| {
+            l.split_once('=')
+                .is_some_and(|(k, _)| k.trim().trim_matches('"') == name)
+        })
+        .map(|(i, _)| i + 1)
 }
 
 /// The dotted key that line `line_no` (from 1) of a TOML text sets or opens:

@@ -190,45 +190,42 @@ pub fn steady_peak(
     )
 }
 
-/// The twelve HEM parameters of the parameter study (seed Section III).
+/// The twelve HEM parameters of the parameter study (seed Section III), by the
+/// paper's symbols of the core's parameter list
+/// ([`HEM_PARAMETERS`](hemopt_core::hem::HEM_PARAMETERS)).
 pub const STUDY_PARAMETERS: [&str; 12] = [
     "K_r", "C_r", "C_1", "C_2", "I_i", "R_i", "I_d", "R_d", "C_b", "I_b", "R_b", "A_b",
 ];
 
-/// A configuration with parameter `name` multiplied by `factor`.
+/// The configuration key (`[hem]`) of a study parameter's symbol, or of a key.
+pub fn study_parameter_key(name: &str) -> Option<&'static str> {
+    hemopt_core::hem::HEM_PARAMETERS
+        .iter()
+        .find(|p| p.symbol == name || p.name == name)
+        .map(|p| p.name)
+}
+
+/// A configuration with parameter `name` (a symbol as in [`STUDY_PARAMETERS`] or
+/// a `[hem]` key) multiplied by `factor`.
 pub fn scaled_parameter(cfg: &Config, name: &str, factor: f64) -> Result<Config, HemoptError> {
     let mut c = cfg.clone();
-    let h = &mut c.hem;
-    let slot = match name {
-        "K_r" => &mut h.k_r,
-        "C_r" => &mut h.c_r,
-        "C_1" => &mut h.c_1,
-        "C_2" => &mut h.c_2,
-        "I_i" => &mut h.i_i,
-        "R_i" => &mut h.r_i,
-        "I_d" => &mut h.i_d,
-        "R_d" => &mut h.r_d,
-        "C_b" => &mut h.c_b,
-        "I_b" => &mut h.i_b,
-        "R_b" => &mut h.r_b,
-        "A_b" => &mut h.a_b,
-        other => {
-            return Err(HemoptError::Input {
-                field: "parameter".into(),
-                message: format!(
-                    "`{other}` is not a HEM parameter; allowed: {}",
-                    STUDY_PARAMETERS.join(", ")
-                ),
-            })
-        }
+    let key = study_parameter_key(name);
+    let Some(slot) = key.and_then(|k| c.hem.get_mut(k)) else {
+        return Err(HemoptError::Input {
+            field: "parameter".into(),
+            message: format!(
+                "`{name}` is not a HEM parameter; allowed: {}",
+                STUDY_PARAMETERS.join(", ")
+            ),
+        });
     };
     *slot *= factor;
     // In models No. 1 and 2 each mount carries its own rubber (per direction);
     // K_r and C_r scale it there too, as the K_r design ratio does.
     for m in c.vehicle.powertrain.mounts.iter_mut() {
-        match name {
-            "K_r" => m.stiffness_n_per_m.iter_mut().for_each(|k| *k *= factor),
-            "C_r" => m.damping_n_s_per_m.iter_mut().for_each(|k| *k *= factor),
+        match key.unwrap_or_default() {
+            "k_r" => m.stiffness_n_per_m.iter_mut().for_each(|k| *k *= factor),
+            "c_r" => m.damping_n_s_per_m.iter_mut().for_each(|k| *k *= factor),
             _ => {}
         }
     }
@@ -513,7 +510,7 @@ mod tests {
     fn rubber_parameters_scale_every_mount_of_the_vehicle_too() {
         let c0 = Config::default();
         let c = scaled_parameter(&c0, "K_r", 2.0).unwrap();
-        assert_eq!(c.hem.k_r, 2.0 * c0.hem.k_r);
+        assert_eq!(c.hem.get("k_r"), c0.hem.get("k_r").map(|k| 2.0 * k));
         for (a, b) in c
             .vehicle
             .powertrain

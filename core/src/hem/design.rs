@@ -1,18 +1,44 @@
-//! The paper's design variables: the ratios of K_r, C_1, I_i, R_i, C_b to their
-//! baseline values, each in `[0.5, 2]`.
+//! Designs: ratios on some of the mount's parameters ([`Design`]), and the
+//! paper's five — K_r, C_1, I_i, R_i, C_b, each in `[0.5, 2]` ([`DesignRatios`]).
 
+use super::params::hem_index;
 use super::HemParams;
 use crate::error::ParamError;
 use crate::real::Real;
 
-/// Number of design variables (K_r, C_1, I_i, R_i, C_b).
+/// Number of design variables of the paper (K_r, C_1, I_i, R_i, C_b).
 pub const N_DESIGN: usize = 5;
-/// Names of the design variables in configuration and messages.
+/// Names of the paper's design variables in messages.
 pub const DESIGN_NAMES: [&str; N_DESIGN] = ["K_r", "C_1", "I_i", "R_i", "C_b"];
-/// Smallest design ratio.
+/// Indices in [`HEM_PARAMETERS`](super::HEM_PARAMETERS) of the paper's design
+/// variables.
+pub const DESIGN_INDICES: [usize; N_DESIGN] = [
+    hem_index("k_r"),
+    hem_index("c_1"),
+    hem_index("i_i"),
+    hem_index("r_i"),
+    hem_index("c_b"),
+];
+/// Smallest design ratio of the paper.
 pub const RATIO_MIN: f64 = 0.5;
-/// Largest design ratio.
+/// Largest design ratio of the paper.
 pub const RATIO_MAX: f64 = 2.0;
+
+/// A design: a ratio on each of the mount's parameters (1 where the parameter is
+/// not a design variable).
+pub trait Design<R: Real> {
+    /// The ratio on parameter `index` of [`HEM_PARAMETERS`](super::HEM_PARAMETERS).
+    fn ratio(&self, index: usize) -> R;
+
+    /// `hem` with every parameter multiplied by its ratio, validated.
+    fn apply(&self, hem: &HemParams<R>) -> Result<HemParams<R>, ParamError> {
+        let mut raw = *hem.raw();
+        for (i, v) in raw.values_mut().into_iter().enumerate() {
+            *v *= self.ratio(i);
+        }
+        HemParams::new(raw)
+    }
+}
 
 /// Ratios of K_r, C_1, I_i, R_i, C_b to their baseline values, each in `[0.5, 2]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -37,17 +63,41 @@ impl<R: Real> DesignRatios<R> {
     }
 }
 
+impl<R: Real> Design<R> for DesignRatios<R> {
+    fn ratio(&self, index: usize) -> R {
+        DESIGN_INDICES
+            .iter()
+            .zip(self.0)
+            .find(|(i, _)| **i == index)
+            .map_or(R::ONE, |(_, r)| r)
+    }
+}
+
 impl<R: Real> HemParams<R> {
-    /// A copy with the five design variables of the paper scaled by `ratios`
-    /// `[K_r, C_1, I_i, R_i, C_b]` (each validated to lie in `[0.5, 2]`).
-    pub fn with_design(&self, ratios: &DesignRatios<R>) -> Result<Self, ParamError> {
-        let mut raw = self.raw;
-        let [k_r, c_1, i_i, r_i, c_b] = ratios.values();
-        raw.k_r *= k_r;
-        raw.c_1 *= c_1;
-        raw.i_i *= i_i;
-        raw.r_i *= r_i;
-        raw.c_b *= c_b;
-        HemParams::new(raw)
+    /// A copy with the design's ratios applied (validated).
+    pub fn with_design(&self, design: &impl Design<R>) -> Result<Self, ParamError> {
+        design.apply(self)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hem::{HEM_VALUES, HEM_VALUE_NAMES};
+
+    #[test]
+    fn the_paper_s_design_indices_name_its_five_variables() {
+        let names = DESIGN_INDICES.map(|i| HEM_VALUE_NAMES.get(i).copied());
+        assert_eq!(
+            names,
+            [
+                Some("k_r"),
+                Some("c_1"),
+                Some("i_i"),
+                Some("r_i"),
+                Some("c_b")
+            ]
+        );
+        assert_eq!(hem_index("no_such"), HEM_VALUES);
     }
 }

@@ -23,8 +23,13 @@ mod design;
 mod params;
 mod shaker;
 
-pub use design::{DesignRatios, DESIGN_NAMES, N_DESIGN, RATIO_MAX, RATIO_MIN};
-pub use params::{Decoupler, HemRaw, HEM_VALUES, HEM_VALUE_NAMES};
+pub use design::{
+    Design, DesignRatios, DESIGN_INDICES, DESIGN_NAMES, N_DESIGN, RATIO_MAX, RATIO_MIN,
+};
+pub use params::{
+    hem_index, hem_parameter, Decoupler, HemParamSpec, HemRaw, HEM_PARAMETERS, HEM_VALUES,
+    HEM_VALUE_NAMES,
+};
 pub use shaker::Shaker;
 
 /// Number of fluid states of one mount.

@@ -32,6 +32,6 @@ pub fn run(ctx: &Ctx, a: &ConfigArgs) -> Result<(), HemoptError> {
         })?;
         emit_json(&v)
     } else {
-        emit(&d.to_toml())
+        emit(&d.to_commented_toml())
     }
 }

@@ -5,7 +5,7 @@
 //! refused. [`Config::validate`] checks every field and names the first bad one.
 
 use hemopt_core::excitation::{OrderCoeffs, SpeedProfile};
-use hemopt_core::hem::{Decoupler, HemParams, HemRaw};
+use hemopt_core::hem::HemParams;
 use hemopt_core::objective::Window;
 use hemopt_core::single::SingleMount;
 use hemopt_core::ParamError;
@@ -13,152 +13,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::HemoptError;
 
-/// The decoupler model, as named in the configuration.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum DecouplerKind {
-    /// Eqs. (5) and (8).
-    Nonlinear,
-    /// Disc held at its seat.
-    Locked,
-    /// Disc floating, linear.
-    Free,
-}
+mod hem;
 
-/// Mount parameters (SI units), seed eqs. (1)–(9). Defaults: baseline §1.2
-/// (variant A), §1.3 (end stop, calibrated), §1.4 (bell plate).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct HemConfig {
-    /// Rubber stiffness K_r (N/m).
-    pub k_r: f64,
-    /// Rubber damping C_r (N·s/m).
-    pub c_r: f64,
-    /// Mount area A_m (m²).
-    pub a_m: f64,
-    /// Effective pumping area A_p (m²).
-    pub a_p: f64,
-    /// Bell-plate area A_b (m²).
-    pub a_b: f64,
-    /// Decoupler area A_d (m²).
-    pub a_d: f64,
-    /// Upper-chamber compliance C_1 (m⁵/N).
-    pub c_1: f64,
-    /// Lower-chamber compliance C_2 (m⁵/N).
-    pub c_2: f64,
-    /// Bell-chamber compliance C_b (m⁵/N).
-    pub c_b: f64,
-    /// Inertia-track inertia I_i (kg/m⁴).
-    pub i_i: f64,
-    /// Inertia-track laminar resistance R_i (N·s/m⁵).
-    pub r_i: f64,
-    /// Inertia-track turbulent resistance R'_i (N·s²/m⁸).
-    pub r_i_turb: f64,
-    /// Decoupler inertia I_d (kg/m⁴).
-    pub i_d: f64,
-    /// Decoupler laminar resistance R_d (N·s/m⁵).
-    pub r_d: f64,
-    /// Decoupler turbulent resistance R'_d (N·s²/m⁸).
-    pub r_d_turb: f64,
-    /// Bell-passage inertia I_b (kg/m⁴).
-    pub i_b: f64,
-    /// Bell-passage laminar resistance R_b (N·s/m⁵).
-    pub r_b: f64,
-    /// Bell-passage turbulent resistance R'_b (N·s²/m⁸).
-    pub r_b_turb: f64,
-    /// Decoupler free travel, each way (m).
-    pub x_dmax: f64,
-    /// End-stop resistance scale R_0 (N·s/m⁵).
-    pub r_0: f64,
-    /// End-stop displacement scale X_0 (m).
-    pub x_0: f64,
-    /// End-stop flow scale Q_0 (m³/s).
-    pub q_0: f64,
-    /// Switching pressure scale P_0 (Pa).
-    pub p_0: f64,
-    /// Switching width X_1 (m).
-    pub x_1: f64,
-    /// Whether the bell plate is fitted.
-    pub bell: bool,
-    /// Decoupler model.
-    pub decoupler: DecouplerKind,
-}
-
-impl Default for HemConfig {
-    fn default() -> Self {
-        let r = HemRaw::<f64>::baseline();
-        HemConfig {
-            k_r: r.k_r,
-            c_r: r.c_r,
-            a_m: r.a_m,
-            a_p: r.a_p,
-            a_b: r.a_b,
-            a_d: r.a_d,
-            c_1: r.c_1,
-            c_2: r.c_2,
-            c_b: r.c_b,
-            i_i: r.i_i,
-            r_i: r.r_i,
-            r_i_turb: r.r_i_turb,
-            i_d: r.i_d,
-            r_d: r.r_d,
-            r_d_turb: r.r_d_turb,
-            i_b: r.i_b,
-            r_b: r.r_b,
-            r_b_turb: r.r_b_turb,
-            x_dmax: r.x_dmax,
-            r_0: r.r_0,
-            x_0: r.x_0,
-            q_0: r.q_0,
-            p_0: r.p_0,
-            x_1: r.x_1,
-            bell: r.bell,
-            decoupler: DecouplerKind::Nonlinear,
-        }
-    }
-}
-
-impl HemConfig {
-    /// The raw core parameters.
-    pub fn raw(&self) -> HemRaw<f64> {
-        HemRaw {
-            k_r: self.k_r,
-            c_r: self.c_r,
-            a_m: self.a_m,
-            a_p: self.a_p,
-            a_b: self.a_b,
-            a_d: self.a_d,
-            c_1: self.c_1,
-            c_2: self.c_2,
-            c_b: self.c_b,
-            i_i: self.i_i,
-            r_i: self.r_i,
-            r_i_turb: self.r_i_turb,
-            i_d: self.i_d,
-            r_d: self.r_d,
-            r_d_turb: self.r_d_turb,
-            i_b: self.i_b,
-            r_b: self.r_b,
-            r_b_turb: self.r_b_turb,
-            x_dmax: self.x_dmax,
-            r_0: self.r_0,
-            x_0: self.x_0,
-            q_0: self.q_0,
-            p_0: self.p_0,
-            x_1: self.x_1,
-            bell: self.bell,
-            decoupler: match self.decoupler {
-                DecouplerKind::Nonlinear => Decoupler::Nonlinear,
-                DecouplerKind::Locked => Decoupler::Locked,
-                DecouplerKind::Free => Decoupler::Free,
-            },
-        }
-    }
-    /// Validated core parameters.
-    pub fn params(&self) -> Result<HemParams<f64>, ParamError> {
-        HemParams::new(self.raw())
-    }
-}
+pub use hem::{DecouplerKind, HemConfig};
 
 /// Model No. 3 (seed Section IV.B).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -403,6 +260,21 @@ impl Config {
     /// The configuration as TOML.
     pub fn to_toml(&self) -> String {
         toml::to_string(self).unwrap_or_default()
+    }
+
+    /// The configuration as TOML for a person to edit: `[hem]` first, every key
+    /// with a comment (meaning, unit, allowed range, source) and its value in
+    /// engineering notation; the other tables after it.
+    pub fn to_commented_toml(&self) -> String {
+        let mut rest = toml::Table::try_from(self).unwrap_or_default();
+        rest.remove("hem");
+        format!(
+            "# hemopt configuration: every key optional; give a changed subset with --config FILE.\n\
+             # Units are SI unless the key names its unit; docs/parameters.md gives the sources.\n\n\
+             {}\n{}",
+            self.hem.to_commented_toml(),
+            toml::to_string(&rest).unwrap_or_default()
+        )
     }
 
     /// Check every field; the error names the first bad one.
