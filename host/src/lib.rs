@@ -15,6 +15,9 @@
 //! - [`config`]: the TOML configuration over the built-in defaults, validated;
 //! - [`models`]: the model registry — configuration × model × design → a model with
 //!   its integrator; objectives, the cached baseline, streamed time series;
+//! - [`design`]: designs in the user's terms (each variable named, with its
+//!   physical value and unit, and the bound it sits on); the `[hem]` values a
+//!   model does not use, refused;
 //! - [`dynstiff`], [`modes`]: the mount on a shaker; natural frequencies of the
 //!   linearized vehicle models;
 //! - [`dts_driver`], [`dtsbench`]: the core's DTS driven in parallel batches; DTS on
@@ -29,6 +32,7 @@
 
 pub mod cli;
 pub mod config;
+pub mod design;
 pub mod dts_driver;
 pub mod dtsbench;
 pub mod dynstiff;

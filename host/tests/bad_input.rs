@@ -393,6 +393,20 @@ fn cases() -> Vec<Case> {
             "integrator.method",
             "euler",
         ),
+        Case {
+            what: "[hem] rubber for a vehicle model (set per mount there)",
+            args: &["objective", "--model", "2"],
+            config: Some("[hem]\nk_r = 6e5\n"),
+            field: "hem.k_r",
+            value: "[[vehicle.powertrain.mounts]]",
+        },
+        Case {
+            what: "[hem] rubber damping for the full vehicle",
+            args: &["optimize", "--model", "1", "--budget", "5"],
+            config: Some("[hem]\nc_r = 300\n"),
+            field: "hem.c_r",
+            value: "model No. 3",
+        },
         toml(
             "unknown decoupler model",
             "[hem]\ndecoupler = \"stuck\"\n",

@@ -39,6 +39,7 @@ pub fn run(ctx: &Ctx, a: &ModesArgs) -> Result<(), HemoptError> {
             ))
         }
     };
+    crate::design::check_applies(cfg, kind)?;
     let design = models::parse_ratios(&a.ratios)?;
     let fluid = if a.rubber_only {
         FluidTreatment::RubberOnly

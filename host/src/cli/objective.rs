@@ -27,6 +27,7 @@ pub struct ObjectiveArgs {
 pub fn run(ctx: &Ctx, a: &ObjectiveArgs) -> Result<(), HemoptError> {
     let cfg = &ctx.cfg;
     let kind = args::model(a.model)?;
+    crate::design::check_applies(cfg, kind)?;
     let design = models::parse_ratios(&a.ratios)?;
     let base = DesignRatios::baseline();
     let runs = if design == base { 1.0 } else { 2.0 };
@@ -61,11 +62,15 @@ pub fn run(ctx: &Ctx, a: &ObjectiveArgs) -> Result<(), HemoptError> {
     };
     check_baseline(kind.number(), e0.objective)?;
     let imp = improvement_percent(e0.objective, e.objective);
+    let vars = crate::design::describe(cfg, kind, &design);
+    let unit = kind.objective_unit();
     if ctx.json {
         emit_json(&json!({
             "model": kind.number(),
             "ratios": design.values(),
+            "design": vars,
             "objective": e.objective,
+            "objective_unit": unit,
             "baseline_objective": e0.objective,
             "improvement_percent": imp,
             "signal": kind.objective_signal(),
@@ -81,15 +86,15 @@ pub fn run(ctx: &Ctx, a: &ObjectiveArgs) -> Result<(), HemoptError> {
             kind.number(),
             kind.objective_signal()
         );
-        let _ = writeln!(s, "ratios K_r,C_1,I_i,R_i,C_b = {:?}", design.values());
+        s.push_str(&crate::report::design::text(&vars));
         let _ = writeln!(
             s,
-            "objective (band-limited mean square) = {:.6e}",
+            "objective (band-limited mean square) = {:.6e} {unit}",
             e.objective
         );
         let _ = writeln!(
             s,
-            "baseline objective                   = {:.6e}",
+            "baseline objective                   = {:.6e} {unit}",
             e0.objective
         );
         let _ = writeln!(s, "improvement                          = {imp:.3} %");

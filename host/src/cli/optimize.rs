@@ -3,7 +3,7 @@
 use std::fmt::Write as _;
 
 use clap::Args;
-use hemopt_core::hem::N_DESIGN;
+use hemopt_core::hem::{DesignRatios, N_DESIGN};
 
 use super::{args, work, Ctx};
 use crate::error::{check_baseline, design_context, HemoptError, SpeedAt};
@@ -27,6 +27,7 @@ pub struct OptimizeArgs {
 pub fn run(ctx: &Ctx, a: &OptimizeArgs) -> Result<(), HemoptError> {
     let cfg = &ctx.cfg;
     let kind = args::model(a.model)?;
+    crate::design::check_applies(cfg, kind)?;
     let budget = args::count_in(
         "--budget",
         a.budget.unwrap_or(cfg.reproduce.budget),
@@ -47,21 +48,36 @@ pub fn run(ctx: &Ctx, a: &OptimizeArgs) -> Result<(), HemoptError> {
         )
     })?;
     check_baseline(r.model, r.baseline_objective)?;
+    let unit = kind.objective_unit();
+    let vars = DesignRatios::new(r.global.ratios)
+        .map(|d| crate::design::describe(cfg, kind, &d))
+        .unwrap_or_default();
     if ctx.json {
-        let v = serde_json::to_value(&r).map_err(|e| HemoptError::Output {
+        let mut v = serde_json::to_value(&r).map_err(|e| HemoptError::Output {
             path: "standard output".into(),
             message: e.to_string(),
         })?;
+        if let Some(o) = v.as_object_mut() {
+            o.insert("objective_unit".into(), unit.into());
+            o.insert(
+                "bound_notes".into(),
+                crate::design::bound_notes(&vars).into(),
+            );
+        }
+        if let Some(g) = v.get_mut("global").and_then(|g| g.as_object_mut()) {
+            g.insert("design".into(), serde_json::json!(vars));
+        }
         emit_json(&v)
     } else {
         let mut s = String::new();
         let _ = writeln!(s, "model No. {}: {}", r.model, kind.objective_signal());
-        let _ = writeln!(s, "baseline objective {:.6e}", r.baseline_objective);
+        let _ = writeln!(s, "baseline objective {:.6e} {unit}", r.baseline_objective);
         let _ = writeln!(
             s,
-            "global optimum {:?}: objective {:.6e}, improvement {:.2} %",
+            "global optimum {:?}: objective {:.6e} {unit}, improvement {:.2} %",
             r.global.ratios, r.global.objective, r.global.improvement_percent
         );
+        s.push_str(&crate::report::design::text(&vars));
         for (k, l) in r.local_optima.iter().enumerate() {
             let _ = writeln!(
                 s,

@@ -42,6 +42,7 @@ pub const MAX_DURATION_S: f64 = 600.0;
 pub fn run(ctx: &Ctx, a: &SimulateArgs) -> Result<(), HemoptError> {
     let cfg = &ctx.cfg;
     let kind = args::model(a.model)?;
+    crate::design::check_applies(cfg, kind)?;
     let design = models::parse_ratios(&a.ratios)?;
     let (profile, window) = match a.rpm {
         Some(rpm) => {

@@ -175,14 +175,52 @@ pub fn range_text(p: &HemParamSpec) -> String {
     format!("{open}{}, {}]", engineering(p.min), engineering(p.max))
 }
 
+/// The `[hem]` keys models No. 1 and 2 do not use: their mounts' rubber is set
+/// per mount and direction in `[[vehicle.powertrain.mounts]]`.
+pub const VEHICLE_UNUSED_HEM_KEYS: [&str; 2] = ["k_r", "c_r"];
+
+/// What a key of [`VEHICLE_UNUSED_HEM_KEYS`] says of where it applies.
+const RUBBER_NOTE: &str = "model No. 3 and dynstiff only: models No. 1 and 2 take their rubber from [[vehicle.powertrain.mounts]]";
+
+/// The `[hem]` parameters as the Markdown table of `docs/parameters.md`: key,
+/// symbol, default, unit, allowed range, meaning, source.
+pub fn markdown_table() -> String {
+    let mut out = String::from(
+        "| key | symbol | default | unit | allowed | meaning | source |\n|---|---|---|---|---|---|---|\n",
+    );
+    for p in &HEM_PARAMETERS {
+        let note = if VEHICLE_UNUSED_HEM_KEYS.contains(&p.name) {
+            format!(" ({RUBBER_NOTE})")
+        } else {
+            String::new()
+        };
+        out.push_str(&format!(
+            "| `{}` | {} | {} | {} | {} | {}{note} | {} |\n",
+            p.name,
+            p.symbol,
+            engineering(p.default),
+            p.unit,
+            range_text(p),
+            p.meaning,
+            p.source
+        ));
+    }
+    out
+}
+
 impl HemConfig {
     /// The `[hem]` table as TOML with a comment above every key: meaning and
     /// symbol, unit, allowed range, source of the default.
     pub fn to_commented_toml(&self) -> String {
         let mut out = String::from("[hem]\n");
         for (p, v) in HEM_PARAMETERS.iter().zip(self.values) {
+            let note = if VEHICLE_UNUSED_HEM_KEYS.contains(&p.name) {
+                format!("\n#   ({RUBBER_NOTE})")
+            } else {
+                String::new()
+            };
             out.push_str(&format!(
-                "# {} {} ({}), allowed {}; {}\n{} = {}\n",
+                "# {} {} ({}), allowed {}; {}{note}\n{} = {}\n",
                 p.meaning,
                 p.symbol,
                 p.unit,
@@ -245,6 +283,30 @@ mod tests {
         for p in HEM_PARAMETERS {
             assert!(text.contains(&format!("\n{} = ", p.name)), "{}", p.name);
             assert!(text.contains(p.unit), "{}", p.unit);
+        }
+    }
+
+    #[test]
+    fn docs_parameters_md_lists_the_mount_as_the_code_does() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../docs/parameters.md");
+        let (begin, end) = ("<!-- hem-table:begin -->\n", "<!-- hem-table:end -->");
+        let doc = std::fs::read_to_string(path).unwrap_or_default();
+        let (Some(b), Some(e)) = (doc.find(begin), doc.find(end)) else {
+            panic!("{path} has no {begin:?} … {end:?} markers");
+        };
+        let table = markdown_table();
+        let current = doc.get(b + begin.len()..e).unwrap_or("");
+        if current != table {
+            if std::env::var_os("HEMOPT_UPDATE_DOCS").is_some_and(|v| v == "1") {
+                let new = format!(
+                    "{}{table}{}",
+                    doc.get(..b + begin.len()).unwrap_or(""),
+                    doc.get(e..).unwrap_or("")
+                );
+                std::fs::write(path, new).unwrap_or_else(|err| panic!("{path}: {err}"));
+            } else {
+                panic!("the [hem] table in {path} is out of date: rerun with HEMOPT_UPDATE_DOCS=1");
+            }
         }
     }
 }

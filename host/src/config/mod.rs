@@ -3,6 +3,10 @@
 //!
 //! A configuration file overrides any subset of the defaults; unknown keys are
 //! refused. [`Config::validate`] checks every field and names the first bad one.
+//!
+//! - [`hem`]: the `[hem]` table, read, written, commented and documented through
+//!   the core's one list of the mount's parameters;
+//! - this file: the other tables and the whole configuration.
 
 use hemopt_core::excitation::{OrderCoeffs, SpeedProfile};
 use hemopt_core::hem::HemParams;
@@ -13,9 +17,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::HemoptError;
 
-mod hem;
+pub mod hem;
 
-pub use hem::{DecouplerKind, HemConfig};
+pub use hem::{DecouplerKind, HemConfig, VEHICLE_UNUSED_HEM_KEYS};
 
 /// Model No. 3 (seed Section IV.B).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

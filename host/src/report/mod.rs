@@ -7,10 +7,12 @@
 //! - [`fig4`]: the run-up response of the optimized designs (SVG, CSV);
 //! - [`markdown`]: `report.md`, the reproduction against the paper;
 //! - [`dynstiff`]: the dynamic-stiffness sweep (SVG, CSV);
+//! - [`design`]: a design as text, each variable with its value and bounds;
 //! - [`csv`]: CSV documents of numbers;
 //! - [`reproduction_files`]: every document of `hemopt reproduce` as one set.
 
 pub mod csv;
+pub mod design;
 pub mod dynstiff;
 pub mod fig3;
 pub mod fig4;

@@ -1,0 +1,44 @@
+//! A design as text: each variable with its ratio and its physical value in the
+//! model, and a sentence for each variable on a bound.
+
+use std::fmt::Write as _;
+
+use crate::design::{bound_notes, DesignVariable};
+
+/// `K_r = 0.5 × baseline (each mount's rubber)`, one line per variable, then
+/// the bound notes.
+pub fn text(vars: &[DesignVariable]) -> String {
+    let mut s = String::from("design (ratio to the baseline, value in this model):\n");
+    for v in vars {
+        let value = match v.value {
+            Some(x) => format!("{x:.4e} {}", v.unit),
+            None => "scales each mount's rubber stiffness".into(),
+        };
+        let _ = writeln!(s, "  {:<4} ratio {:<8.4} {value}", v.symbol, v.ratio);
+    }
+    for note in bound_notes(vars) {
+        let _ = writeln!(s, "  note: {note}");
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::Config;
+    use crate::models::ModelKind;
+    use hemopt_core::hem::DesignRatios;
+
+    #[test]
+    fn every_variable_has_a_line_and_a_bound_has_a_note() {
+        let d = DesignRatios::new([0.5, 1.0, 1.0, 1.0, 1.0]).unwrap_or(DesignRatios::baseline());
+        let t = text(&crate::design::describe(
+            &Config::default(),
+            ModelKind::Single,
+            &d,
+        ));
+        assert_eq!(t.lines().filter(|l| l.contains("ratio")).count(), 6, "{t}");
+        assert!(t.contains("C_1  ratio 1.0000   2.0600e-11 m⁵/N"), "{t}");
+        assert!(t.contains("note: K_r at its lower bound 0.5"), "{t}");
+    }
+}
