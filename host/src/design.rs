@@ -3,10 +3,9 @@
 //! bound it sits on ([`describe`], [`bound_notes`]); and the one place that
 //! says which `[hem]` values a model does not use ([`check_applies`]).
 
-use hemopt_core::hem::{DesignRatios, DESIGN_INDICES, HEM_PARAMETERS, RATIO_MAX, RATIO_MIN};
 use serde::Serialize;
 
-use crate::config::{Config, HemConfig, VEHICLE_UNUSED_HEM_KEYS};
+use crate::config::{Config, DesignSpace, HemConfig, VEHICLE_UNUSED_HEM_KEYS};
 use crate::error::{bound, HemoptError};
 use crate::models::ModelKind;
 
@@ -38,35 +37,50 @@ pub struct DesignVariable {
     pub value: Option<f64>,
     /// SI unit of `value`.
     pub unit: &'static str,
+    /// Smallest ratio allowed.
+    pub lower: f64,
+    /// Largest ratio allowed.
+    pub upper: f64,
     /// The bound the ratio sits on, if any.
     pub at_bound: Option<Bound>,
 }
 
-/// The design variables of `ratios` in model `kind` under `cfg`.
-pub fn describe(cfg: &Config, kind: ModelKind, ratios: &DesignRatios<f64>) -> Vec<DesignVariable> {
-    DESIGN_INDICES
+/// The design `ratios` (in the order of `space`) in model `kind` under `cfg`.
+pub fn describe(
+    cfg: &Config,
+    kind: ModelKind,
+    space: &DesignSpace,
+    ratios: &[f64],
+) -> Vec<DesignVariable> {
+    space
+        .variables()
         .iter()
-        .zip(ratios.values())
-        .filter_map(|(&i, ratio)| {
-            let spec = HEM_PARAMETERS.get(i)?;
-            let rubber_per_mount = spec.name == "k_r" && kind != ModelKind::Single;
-            let at_bound = if ratio <= RATIO_MIN * (1.0 + ON_BOUND) {
+        .zip(ratios)
+        .map(|(v, &ratio)| {
+            let spec = v.spec;
+            // In models No. 1 and 2 the K_r and C_r ratios scale each mount's
+            // rubber per direction: no single value.
+            let per_mount =
+                VEHICLE_UNUSED_HEM_KEYS.contains(&spec.name) && kind != ModelKind::Single;
+            let at_bound = if ratio <= v.lower * (1.0 + ON_BOUND) {
                 Some(Bound::Lower)
-            } else if ratio >= RATIO_MAX * (1.0 - ON_BOUND) {
+            } else if ratio >= v.upper * (1.0 - ON_BOUND) {
                 Some(Bound::Upper)
             } else {
                 None
             };
-            Some(DesignVariable {
+            DesignVariable {
                 name: spec.name,
                 symbol: spec.symbol,
                 ratio,
-                value: (!rubber_per_mount)
-                    .then(|| cfg.hem.get(spec.name).map(|v| v * ratio))
+                value: (!per_mount)
+                    .then(|| cfg.hem.get(spec.name).map(|x| x * ratio))
                     .flatten(),
                 unit: spec.unit,
+                lower: v.lower,
+                upper: v.upper,
                 at_bound,
-            })
+            }
         })
         .collect()
 }
@@ -77,8 +91,8 @@ pub fn bound_notes(vars: &[DesignVariable]) -> Vec<String> {
     vars.iter()
         .filter_map(|v| {
             let (side, r) = match v.at_bound? {
-                Bound::Lower => ("lower", RATIO_MIN),
-                Bound::Upper => ("upper", RATIO_MAX),
+                Bound::Lower => ("lower", v.lower),
+                Bound::Upper => ("upper", v.upper),
             };
             Some(format!(
                 "{} at its {side} bound {}: the bound, not the physics, stops it",
@@ -117,8 +131,9 @@ mod tests {
     #[test]
     fn variables_on_a_bound_are_named_and_the_others_are_not() {
         let cfg = Config::default();
-        let d = DesignRatios::new([0.5, 1.3, 2.0, 1.0, 0.75]).unwrap_or(DesignRatios::baseline());
-        let vars = describe(&cfg, ModelKind::Single, &d);
+        let space = DesignSpace::paper();
+        let d = [0.5, 1.3, 2.0, 1.0, 0.75];
+        let vars = describe(&cfg, ModelKind::Single, &space, &d);
         let names: Vec<_> = vars.iter().map(|v| v.name).collect();
         assert_eq!(names, ["k_r", "c_1", "i_i", "r_i", "c_b"]);
         let bounds: Vec<_> = vars.iter().map(|v| v.at_bound).collect();
@@ -138,7 +153,7 @@ mod tests {
             .get(1)
             .is_some_and(|n| n.starts_with("I_i at its upper bound 2")));
         // In the vehicle models K_r scales each mount's rubber: no single value.
-        let v2 = describe(&cfg, ModelKind::Powertrain, &d);
+        let v2 = describe(&cfg, ModelKind::Powertrain, &space, &d);
         assert_eq!(v2.first().map(|v| v.value), Some(None));
     }
 

@@ -20,8 +20,9 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use rayon::prelude::*;
 
-/// Tabu-list capacity on the host (room for `2n + 2` entries up to n = 11).
-pub const HOST_TABU_CAPACITY: usize = 24;
+/// Tabu-list capacity on the host (room for `2n + 2` entries up to n = 12, the
+/// most design variables `[design]` takes).
+pub const HOST_TABU_CAPACITY: usize = 26;
 /// Visited-regions capacity on the host.
 pub const HOST_VRL_CAPACITY: usize = 64;
 /// Distinct local optima kept on the host.

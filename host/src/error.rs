@@ -338,8 +338,8 @@ fn key_at(text: &str, line_no: usize) -> Option<String> {
 }
 
 /// `K_r,C_1,I_i,R_i,C_b = 0.6, 1.4, 0.7, 1.6, 0.8`: a design in the user's terms.
-pub fn design_context(ratios: &[f64]) -> String {
-    let names = hemopt_core::hem::DESIGN_NAMES.join(",");
+pub fn design_context(space: &crate::config::DesignSpace, ratios: &[f64]) -> String {
+    let names = space.symbols();
     let values: Vec<String> = ratios.iter().map(|&r| bound(r)).collect();
     format!("design {names} = {}", values.join(", "))
 }

@@ -16,13 +16,13 @@
 //! mode is described by the share of its kinetic energy `φ_k (M φ)_k / φᵀMφ` in each
 //! coordinate.
 
-use hemopt_core::hem::{DesignRatios, HemParams};
+use hemopt_core::hem::{Design, DesignRatios, HemParams};
 use hemopt_core::linalg::{lu_factor, lu_solve};
 use serde::Serialize;
 
 use crate::models::ModelKind;
 use crate::vehicle::config::VehicleConfig;
-use crate::vehicle::structure::Structure;
+use crate::vehicle::structure::{RubberScale, Structure};
 use crate::vehicle::VehicleError;
 
 /// How the mount fluid enters the linear model.
@@ -69,14 +69,14 @@ fn structure(
     kind: ModelKind,
     cfg: &VehicleConfig,
     hem: &HemParams<f64>,
-    ratios: &DesignRatios<f64>,
+    ratios: &(impl Design<f64> + ?Sized),
     fluid: FluidTreatment,
 ) -> Result<Structure, VehicleError> {
     let fl = hem.with_design(ratios)?;
-    let k_scale = ratios.values()[0];
+    let rubber = RubberScale::of(ratios);
     let mut st = match kind {
-        ModelKind::Powertrain => Structure::powertrain(&cfg.powertrain, k_scale)?,
-        ModelKind::Full => Structure::full(cfg, k_scale)?,
+        ModelKind::Powertrain => Structure::powertrain(&cfg.powertrain, rubber)?,
+        ModelKind::Full => Structure::full(cfg, rubber)?,
         ModelKind::Single => {
             return Err(VehicleError::Config {
                 field: "--model".into(),
@@ -107,7 +107,7 @@ pub fn modes_with_design(
     kind: ModelKind,
     cfg: &VehicleConfig,
     hem: &HemParams<f64>,
-    ratios: &DesignRatios<f64>,
+    ratios: &(impl Design<f64> + ?Sized),
     fluid: FluidTreatment,
 ) -> Result<Vec<Mode>, VehicleError> {
     let st = structure(kind, cfg, hem, ratios, fluid)?;
@@ -273,7 +273,7 @@ pub struct StaticDeflection {
 /// Static deflection of the engine on its three mounts to the ground (rubber
 /// only; the fluid carries no static load) under gravity `g` (m/s²).
 pub fn static_deflection(cfg: &VehicleConfig, g: f64) -> Result<StaticDeflection, VehicleError> {
-    let st = Structure::powertrain(&cfg.powertrain, 1.0)?;
+    let st = Structure::powertrain(&cfg.powertrain, RubberScale::ONE)?;
     let n = st.n;
     let mut kk = [[0.0; 6]; 6];
     for (i, row) in kk.iter_mut().enumerate() {

@@ -3,7 +3,6 @@
 //! documents are rendered by `report` and published by the command line as one
 //! set.
 
-use hemopt_core::hem::{DesignRatios, N_DESIGN};
 use hemopt_core::objective::improvement_percent;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -20,8 +19,8 @@ pub struct TableRow {
     pub model: u8,
     /// "G" or "L1".."L4".
     pub point: String,
-    /// Ratios K_r, C_1, I_i, R_i, C_b.
-    pub ratios: [f64; N_DESIGN],
+    /// Ratios, in the order of `[design] variables` (default K_r, C_1, I_i, R_i, C_b).
+    pub ratios: Vec<f64>,
     /// Improvement in the model it was optimized in (%).
     pub improvement_own_percent: f64,
     /// Improvement in model No. 1 with the design put in (%).
@@ -40,6 +39,11 @@ pub struct Average {
 /// Table I.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct Table1 {
+    /// The design variables (`[hem]` keys), in the order of every row's ratios.
+    pub variables: Vec<&'static str>,
+    /// Their symbols (`K_r`, …), in the same order.
+    #[serde(skip)]
+    pub symbols: Vec<&'static str>,
     /// Rows: model 1 G, model 2 G, L1..L4, model 3 G, L1..L4.
     pub rows: Vec<TableRow>,
     /// Averages for models 2 and 3.
@@ -90,7 +94,7 @@ pub struct Reproduction {
 #[derive(Debug, Clone, Default)]
 pub struct Fig4 {
     /// Each design's label and ratios: the original first.
-    pub designs: Vec<(String, [f64; N_DESIGN])>,
+    pub designs: Vec<(String, Vec<f64>)>,
     /// Each design's curve, in the same order.
     pub curves: Vec<study::RunUpCurve>,
 }
@@ -153,6 +157,7 @@ pub fn table1(
     times: &mut [f64; 4],
 ) -> Result<Table1, HemoptError> {
     let budget = cfg.reproduce.budget;
+    let space = cfg.design_space()?;
     let t0 = std::time::Instant::now();
     stage(
         opts.progress,
@@ -167,7 +172,7 @@ pub fn table1(
                         format!(
                             "optimizing model No. {} (baseline design {})",
                             k.number(),
-                            design_context(&[1.0; N_DESIGN])
+                            design_context(&space, &space.baseline().ratios())
                         ),
                         run_up_at(cfg),
                         hint(cfg),
@@ -187,9 +192,9 @@ pub fn table1(
     let base1 = reports[0].baseline_objective;
     // Designs to carry over: G and up to `local_points` local optima of models 2, 3.
     let mut designs: Vec<(u8, String, study::DesignResult)> =
-        vec![(1, "G".into(), reports[0].global)];
+        vec![(1, "G".into(), reports[0].global.clone())];
     for r in &reports[1..] {
-        designs.push((r.model, "G".into(), r.global));
+        designs.push((r.model, "G".into(), r.global.clone()));
         for (k, l) in r
             .local_optima
             .iter()
@@ -197,7 +202,7 @@ pub fn table1(
             .take(cfg.reproduce.local_points)
             .enumerate()
         {
-            designs.push((r.model, format!("L{}", k + 1), *l));
+            designs.push((r.model, format!("L{}", k + 1), l.clone()));
         }
     }
     let reference: Vec<f64> = designs
@@ -206,12 +211,12 @@ pub fn table1(
             if *m == 1 {
                 Ok(d.objective)
             } else {
-                let dr = DesignRatios::new(d.ratios)?;
+                let dr = space.point("design", &d.ratios)?;
                 let e = models::evaluate(cfg, ModelKind::Full, &dr).map_err(|e| {
                     e.in_run(
                         format!(
                             "model No. 1 with the design of model No. {m}, {}",
-                            design_context(&d.ratios)
+                            design_context(&space, &d.ratios)
                         ),
                         run_up_at(cfg),
                         hint(cfg),
@@ -228,7 +233,7 @@ pub fn table1(
         .map(|((m, p, d), j1)| TableRow {
             model: *m,
             point: p.clone(),
-            ratios: d.ratios,
+            ratios: d.ratios.clone(),
             improvement_own_percent: d.improvement_percent,
             improvement_reference_percent: improvement_percent(base1, *j1),
         })
@@ -248,6 +253,8 @@ pub fn table1(
         })
         .collect();
     Ok(Table1 {
+        variables: space.variables().iter().map(|v| v.spec.name).collect(),
+        symbols: space.variables().iter().map(|v| v.spec.symbol).collect(),
         rows,
         averages,
         baseline_objectives: [
@@ -266,19 +273,21 @@ pub fn table1(
 /// Fig. 4: the driver-seat acceleration of model No. 1 versus engine speed for the
 /// original design and the global optimum of each model.
 pub fn fig4(cfg: &Config, t: &Table1) -> Result<Fig4, HemoptError> {
-    let mut designs: Vec<(String, [f64; N_DESIGN])> = vec![("original".into(), [1.0; N_DESIGN])];
+    let space = cfg.design_space()?;
+    let mut designs: Vec<(String, Vec<f64>)> = vec![("original".into(), space.baseline().ratios())];
     for m in 1..=3u8 {
         if let Some(r) = t.rows.iter().find(|r| r.model == m && r.point == "G") {
-            designs.push((format!("optimized in model No. {m}"), r.ratios));
+            designs.push((format!("optimized in model No. {m}"), r.ratios.clone()));
         }
     }
     let bin = cfg.reproduce.fig4_bin_rpm;
     let curves: Vec<study::RunUpCurve> = designs
         .par_iter()
         .map(|(_, x)| {
-            study::run_up_curve(cfg, ModelKind::Full, &DesignRatios::new(*x)?, bin).map_err(|e| {
+            let d = space.point("design", x)?;
+            study::run_up_curve(cfg, ModelKind::Full, &d, bin).map_err(|e| {
                 e.in_run(
-                    format!("Fig. 4, model No. 1, {}", design_context(x)),
+                    format!("Fig. 4, model No. 1, {}", design_context(&space, x)),
                     run_up_at(cfg),
                     hint(cfg),
                 )

@@ -2,22 +2,23 @@
 //! parameter study of Fig. 3 (Section III), Table I and Fig. 4 (Section V).
 
 use hemopt_core::excitation::SpeedProfile;
-use hemopt_core::hem::{DesignRatios, N_DESIGN, RATIO_MAX, RATIO_MIN};
+use hemopt_core::hem::{Design, DesignRatios};
 use hemopt_core::objective::{improvement_percent, BandLimitedMeanSquare, Biquad, Model, Window};
 use hemopt_core::ode::Integrator;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::config::Config;
+use crate::config::design::MAX_VARIABLES;
+use crate::config::{Config, DesignSpace};
 use crate::dts_driver::{minimize_fallible, DriverOptions};
 use crate::error::HemoptError;
 use crate::models::{self, ModelKind, ModelVisitor};
 
 /// A design with its objective and improvement over the baseline.
-#[derive(Debug, Clone, Copy, Serialize, PartialEq)]
+#[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct DesignResult {
-    /// Ratios K_r, C_1, I_i, R_i, C_b.
-    pub ratios: [f64; N_DESIGN],
+    /// Ratios, in the order of `[design] variables` (default K_r, C_1, I_i, R_i, C_b).
+    pub ratios: Vec<f64>,
     /// The objective in the model it was optimized in.
     pub objective: f64,
     /// Improvement over the baseline in that model (%).
@@ -56,18 +57,46 @@ pub fn optimize(
     seed: u64,
     progress: bool,
 ) -> Result<OptimizeReport, HemoptError> {
-    let base = models::evaluate(cfg, kind, &DesignRatios::baseline())?.objective;
-    let mut opts = DriverOptions::for_dimension(N_DESIGN);
+    let space = cfg.design_space()?;
+    // DTS works on arrays of a fixed length: one search per number of variables.
+    macro_rules! by_dimension {
+        ($($n:literal)*) => {
+            match space.len() {
+                $($n => optimize_in::<$n>(cfg, &space, kind, budget, seed, progress),)*
+                n => Err(HemoptError::Input {
+                    field: "design.variables".into(),
+                    message: format!("{n} variables: allowed 1 to {MAX_VARIABLES}"),
+                }),
+            }
+        };
+    }
+    by_dimension!(1 2 3 4 5 6 7 8 9 10 11 12)
+}
+
+/// [`optimize`] over the `N` variables of `space`.
+fn optimize_in<const N: usize>(
+    cfg: &Config,
+    space: &DesignSpace,
+    kind: ModelKind,
+    budget: u64,
+    seed: u64,
+    progress: bool,
+) -> Result<OptimizeReport, HemoptError> {
+    let base = models::evaluate(cfg, kind, &space.baseline())?.objective;
+    let mut opts = DriverOptions::for_dimension(N);
     opts.config.budget = budget;
     opts.progress = progress;
     let d_min = opts.config.d_min;
-    let f = |x: &[f64; N_DESIGN]| -> Result<f64, HemoptError> {
-        let d = DesignRatios::new(*x)?;
+    let f = |x: &[f64; N]| -> Result<f64, HemoptError> {
+        let d = space.point("design", x)?;
         Ok(models::evaluate(cfg, kind, &d)?.objective)
     };
-    let out = minimize_fallible(f, [RATIO_MIN; N_DESIGN], [RATIO_MAX; N_DESIGN], &opts, seed)?;
-    let result = |x: [f64; N_DESIGN], j: f64| DesignResult {
-        ratios: x,
+    let (lo, hi) = (space.lower(), space.upper());
+    let lower: [f64; N] = std::array::from_fn(|i| lo.get(i).copied().unwrap_or(f64::NAN));
+    let upper: [f64; N] = std::array::from_fn(|i| hi.get(i).copied().unwrap_or(f64::NAN));
+    let out = minimize_fallible(f, lower, upper, &opts, seed)?;
+    let result = |x: [f64; N], j: f64| DesignResult {
+        ratios: x.to_vec(),
         objective: j,
         improvement_percent: improvement_percent(base, j),
     };
@@ -176,7 +205,7 @@ impl ModelVisitor for SteadyVisitor<'_> {
 pub fn steady_peak(
     cfg: &Config,
     kind: ModelKind,
-    design: &DesignRatios<f64>,
+    design: &dyn Design<f64>,
     rpm: f64,
     settings: SteadySettings,
 ) -> Result<SteadyPeak, HemoptError> {
@@ -483,7 +512,7 @@ impl ModelVisitor for RunUpVisitor<'_> {
 pub fn run_up_curve(
     cfg: &Config,
     kind: ModelKind,
-    design: &DesignRatios<f64>,
+    design: &dyn Design<f64>,
     bin_rpm: f64,
 ) -> Result<RunUpCurve, HemoptError> {
     let profile = cfg.run_up.profile()?;

@@ -408,6 +408,51 @@ fn cases() -> Vec<Case> {
             value: "model No. 3",
         },
         toml(
+            "design variable not a mount parameter",
+            "[design]\nvariables = [\"k_r\", \"stiffness\"]\n",
+            "design.variables",
+            "stiffness",
+        ),
+        toml(
+            "design variable given twice",
+            "[design]\nvariables = [\"c_1\", \"c_1\"]\n",
+            "design.variables",
+            "twice",
+        ),
+        toml(
+            "design variable whose value is zero",
+            "[design]\nvariables = [\"r_i_turb\"]\n",
+            "design.variables",
+            "hem.r_i_turb = 0",
+        ),
+        toml(
+            "no design variables",
+            "[design]\nvariables = []\n",
+            "design.variables",
+            "0 variables",
+        ),
+        toml(
+            "design bounds reversed",
+            "[design.bounds]\nc_1 = [2.0, 0.5]\n",
+            "design.bounds.c_1",
+            "[2, 0.5]",
+        ),
+        toml(
+            "design bounds for a parameter that is not a variable",
+            "[design.bounds]\ni_d = [0.5, 2.0]\n",
+            "design.bounds.i_d",
+            "not a design variable",
+        ),
+        Case {
+            what: "--ratios outside a configured bound",
+            args: &["objective", "--model", "3", "--ratios", "5,1"],
+            config: Some(
+                "[design]\nvariables = [\"i_d\", \"k_r\"]\n[design.bounds]\ni_d = [0.25, 4.0]\n",
+            ),
+            field: "--ratios",
+            value: "I_d = 5",
+        },
+        toml(
             "unknown decoupler model",
             "[hem]\ndecoupler = \"stuck\"\n",
             "hem.decoupler",

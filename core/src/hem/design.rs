@@ -75,7 +75,7 @@ impl<R: Real> Design<R> for DesignRatios<R> {
 
 impl<R: Real> HemParams<R> {
     /// A copy with the design's ratios applied (validated).
-    pub fn with_design(&self, design: &impl Design<R>) -> Result<Self, ParamError> {
+    pub fn with_design(&self, design: &(impl Design<R> + ?Sized)) -> Result<Self, ParamError> {
         design.apply(self)
     }
 }

@@ -8,7 +8,6 @@ use serde_json::json;
 use super::args::input;
 use super::Ctx;
 use crate::error::HemoptError;
-use crate::models;
 use crate::output::stdout::{emit, emit_json};
 
 /// `hemopt modes`.
@@ -20,9 +19,10 @@ pub struct ModesArgs {
     /// Leave the fluid out (rubber only, as the baseline reference figures).
     #[arg(long)]
     pub rubber_only: bool,
-    /// Design ratios K_r,C_1,I_i,R_i,C_b, each in [0.5, 2].
-    #[arg(long, default_value = "1,1,1,1,1", allow_hyphen_values = true)]
-    pub ratios: String,
+    /// Design ratios in the order of `[design] variables` (default
+    /// K_r,C_1,I_i,R_i,C_b, each in [0.5, 2]); default: the baseline, all 1.
+    #[arg(long, allow_hyphen_values = true)]
+    pub ratios: Option<String>,
 }
 
 /// Run `hemopt modes`.
@@ -40,7 +40,11 @@ pub fn run(ctx: &Ctx, a: &ModesArgs) -> Result<(), HemoptError> {
         }
     };
     crate::design::check_applies(cfg, kind)?;
-    let design = models::parse_ratios(&a.ratios)?;
+    let space = cfg.design_space()?;
+    let design = match &a.ratios {
+        Some(text) => space.parse("--ratios", text)?,
+        None => space.baseline(),
+    };
     let fluid = if a.rubber_only {
         FluidTreatment::RubberOnly
     } else {

@@ -3,11 +3,11 @@
 use std::fmt::Write as _;
 
 use clap::Args;
-use hemopt_core::hem::DesignRatios;
 use hemopt_core::objective::improvement_percent;
 use serde_json::json;
 
 use super::{args, work, Ctx};
+use crate::config::DesignPoint;
 use crate::error::{check_baseline, design_context, HemoptError, SpeedAt};
 use crate::models;
 use crate::output::stdout::{emit, emit_json};
@@ -18,9 +18,10 @@ pub struct ObjectiveArgs {
     /// Model number: 1, 2 or 3.
     #[arg(long, allow_hyphen_values = true)]
     pub model: i64,
-    /// Design ratios K_r,C_1,I_i,R_i,C_b, each in [0.5, 2].
-    #[arg(long, default_value = "1,1,1,1,1", allow_hyphen_values = true)]
-    pub ratios: String,
+    /// Design ratios in the order of `[design] variables` (default
+    /// K_r,C_1,I_i,R_i,C_b, each in [0.5, 2]); default: the baseline, all 1.
+    #[arg(long, allow_hyphen_values = true)]
+    pub ratios: Option<String>,
 }
 
 /// Run `hemopt objective`.
@@ -28,14 +29,18 @@ pub fn run(ctx: &Ctx, a: &ObjectiveArgs) -> Result<(), HemoptError> {
     let cfg = &ctx.cfg;
     let kind = args::model(a.model)?;
     crate::design::check_applies(cfg, kind)?;
-    let design = models::parse_ratios(&a.ratios)?;
-    let base = DesignRatios::baseline();
+    let space = cfg.design_space()?;
+    let base = space.baseline();
+    let design = match &a.ratios {
+        Some(text) => space.parse("--ratios", text)?,
+        None => base.clone(),
+    };
     let runs = if design == base { 1.0 } else { 2.0 };
     ctx.admit(&work::evaluations(cfg, kind, runs))?;
     let profile = cfg.run_up.profile().ok().map(SpeedAt);
     // `cached`: the baseline beside another design is computed once per
     // configuration and kept (`models::baseline`); asked for itself, it is run.
-    let eval = |d: &DesignRatios<f64>, cached: bool| {
+    let eval = |d: &DesignPoint, cached: bool| {
         let r = if cached {
             models::baseline::baseline(cfg, kind)
         } else {
@@ -46,7 +51,7 @@ pub fn run(ctx: &Ctx, a: &ObjectiveArgs) -> Result<(), HemoptError> {
                 format!(
                     "model No. {}, {}",
                     kind.number(),
-                    design_context(&d.values())
+                    design_context(&space, &d.ratios())
                 ),
                 profile,
                 crate::reproduce::hint(cfg),
@@ -62,12 +67,12 @@ pub fn run(ctx: &Ctx, a: &ObjectiveArgs) -> Result<(), HemoptError> {
     };
     check_baseline(kind.number(), e0.objective)?;
     let imp = improvement_percent(e0.objective, e.objective);
-    let vars = crate::design::describe(cfg, kind, &design);
+    let vars = crate::design::describe(cfg, kind, &space, &design.ratios());
     let unit = kind.objective_unit();
     if ctx.json {
         emit_json(&json!({
             "model": kind.number(),
-            "ratios": design.values(),
+            "ratios": design.ratios(),
             "design": vars,
             "objective": e.objective,
             "objective_unit": unit,

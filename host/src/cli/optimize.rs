@@ -3,7 +3,6 @@
 use std::fmt::Write as _;
 
 use clap::Args;
-use hemopt_core::hem::{DesignRatios, N_DESIGN};
 
 use super::{args, work, Ctx};
 use crate::error::{check_baseline, design_context, HemoptError, SpeedAt};
@@ -36,12 +35,13 @@ pub fn run(ctx: &Ctx, a: &OptimizeArgs) -> Result<(), HemoptError> {
     )?;
     let seed = a.seed.unwrap_or(cfg.reproduce.seed);
     ctx.admit(&work::evaluations(cfg, kind, budget as f64 + 1.0))?;
+    let space = cfg.design_space()?;
     let r = crate::study::optimize(cfg, kind, budget, seed, ctx.progress()).map_err(|e| {
         e.in_run(
             format!(
                 "optimizing model No. {} (baseline {})",
                 kind.number(),
-                design_context(&[1.0; N_DESIGN])
+                design_context(&space, &space.baseline().ratios())
             ),
             cfg.run_up.profile().ok().map(SpeedAt),
             crate::reproduce::hint(cfg),
@@ -49,9 +49,7 @@ pub fn run(ctx: &Ctx, a: &OptimizeArgs) -> Result<(), HemoptError> {
     })?;
     check_baseline(r.model, r.baseline_objective)?;
     let unit = kind.objective_unit();
-    let vars = DesignRatios::new(r.global.ratios)
-        .map(|d| crate::design::describe(cfg, kind, &d))
-        .unwrap_or_default();
+    let vars = crate::design::describe(cfg, kind, &space, &r.global.ratios);
     if ctx.json {
         let mut v = serde_json::to_value(&r).map_err(|e| HemoptError::Output {
             path: "standard output".into(),

@@ -27,9 +27,10 @@ pub struct SimulateArgs {
     /// Duration at constant speed (s), with --rpm only (default 1).
     #[arg(long, conflicts_with = "run_up", allow_hyphen_values = true)]
     pub duration: Option<f64>,
-    /// Design ratios K_r,C_1,I_i,R_i,C_b, each in [0.5, 2].
-    #[arg(long, default_value = "1,1,1,1,1", allow_hyphen_values = true)]
-    pub ratios: String,
+    /// Design ratios in the order of `[design] variables` (default
+    /// K_r,C_1,I_i,R_i,C_b, each in [0.5, 2]); default: the baseline, all 1.
+    #[arg(long, allow_hyphen_values = true)]
+    pub ratios: Option<String>,
     /// CSV file to write.
     #[arg(long, allow_hyphen_values = true)]
     pub out: std::path::PathBuf,
@@ -43,7 +44,11 @@ pub fn run(ctx: &Ctx, a: &SimulateArgs) -> Result<(), HemoptError> {
     let cfg = &ctx.cfg;
     let kind = args::model(a.model)?;
     crate::design::check_applies(cfg, kind)?;
-    let design = models::parse_ratios(&a.ratios)?;
+    let space = cfg.design_space()?;
+    let design = match &a.ratios {
+        Some(text) => space.parse("--ratios", text)?,
+        None => space.baseline(),
+    };
     let (profile, window) = match a.rpm {
         Some(rpm) => {
             let p = SpeedProfile::constant(rpm).map_err(|_| {
@@ -103,7 +108,7 @@ pub fn run(ctx: &Ctx, a: &SimulateArgs) -> Result<(), HemoptError> {
             format!(
                 "model No. {}, {}",
                 kind.number(),
-                design_context(&design.values())
+                design_context(&space, &design.ratios())
             ),
             Some(SpeedAt(profile)),
             crate::reproduce::hint(cfg),
@@ -118,7 +123,7 @@ pub fn run(ctx: &Ctx, a: &SimulateArgs) -> Result<(), HemoptError> {
     if ctx.json {
         emit_json(&json!({
             "model": kind.number(),
-            "ratios": design.values(),
+            "ratios": design.ratios(),
             "out": a.out.display().to_string(),
             "samples": rows,
             "columns": header,

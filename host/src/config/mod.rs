@@ -4,6 +4,7 @@
 //! A configuration file overrides any subset of the defaults; unknown keys are
 //! refused. [`Config::validate`] checks every field and names the first bad one.
 //!
+//! - [`design`]: the `[design]` table, the design variables and their bounds;
 //! - [`hem`]: the `[hem]` table, read, written, commented and documented through
 //!   the core's one list of the mount's parameters;
 //! - this file: the other tables and the whole configuration.
@@ -17,8 +18,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::HemoptError;
 
+pub mod design;
 pub mod hem;
 
+pub use design::{DesignConfig, DesignPoint, DesignSpace};
 pub use hem::{DecouplerKind, HemConfig, VEHICLE_UNUSED_HEM_KEYS};
 
 /// Model No. 3 (seed Section IV.B).
@@ -215,6 +218,8 @@ impl Default for ReproduceConfig {
 pub struct Config {
     /// The mount (all three mounts of models No. 1 and 2 share it).
     pub hem: HemConfig,
+    /// The design variables and their bounds.
+    pub design: DesignConfig,
     /// Model No. 3.
     pub single: SingleConfig,
     /// The run-up.
@@ -272,11 +277,13 @@ impl Config {
     pub fn to_commented_toml(&self) -> String {
         let mut rest = toml::Table::try_from(self).unwrap_or_default();
         rest.remove("hem");
+        rest.remove("design");
         format!(
             "# hemopt configuration: every key optional; give a changed subset with --config FILE.\n\
              # Units are SI unless the key names its unit; docs/parameters.md gives the sources.\n\n\
-             {}\n{}",
+             {}\n{}\n{}",
             self.hem.to_commented_toml(),
+            self.design.to_commented_toml(),
             toml::to_string(&rest).unwrap_or_default()
         )
     }
@@ -284,6 +291,7 @@ impl Config {
     /// Check every field; the error names the first bad one.
     pub fn validate(&self) -> Result<(), HemoptError> {
         self.hem.params()?;
+        self.design_space()?;
         self.run_up.profile()?;
         ParamError::check("single.mass_kg", self.single.mass_kg, 0.0, 1e4, true)?;
         ParamError::check(
@@ -405,6 +413,11 @@ impl Config {
         c.reproduce.study_points = self.reproduce.quick_study_points;
         c.reproduce.steady_t_max_s = self.reproduce.quick_steady_t_max_s;
         c
+    }
+
+    /// The design variables, validated against the mount.
+    pub fn design_space(&self) -> Result<DesignSpace, HemoptError> {
+        self.design.space(&self.hem)
     }
 
     /// The objective's sampling window over the run-up.

@@ -16,7 +16,7 @@ pub mod integrator;
 pub mod series;
 
 use hemopt_core::excitation::{OrderCoeffs, SpeedProfile};
-use hemopt_core::hem::{DesignRatios, HemParams, N_DESIGN};
+use hemopt_core::hem::{Design, HemParams};
 use hemopt_core::objective::{band_limited_mean_square, simulate_sampled, Model, Window};
 use hemopt_core::ode::{Integrator, Stats};
 use hemopt_core::single::{SingleMount, SingleSolve, SINGLE_STATES, SINGLE_STATE_NAMES};
@@ -78,28 +78,6 @@ impl ModelKind {
             ModelKind::Powertrain | ModelKind::Single => "N^2",
         }
     }
-}
-
-/// Parse `"KR,C1,II,RI,CB"` into validated design ratios.
-pub fn parse_ratios(text: &str) -> Result<DesignRatios<f64>, HemoptError> {
-    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
-    if parts.len() != N_DESIGN {
-        return Err(HemoptError::Input {
-            field: "--ratios".into(),
-            message: format!(
-                "expected {N_DESIGN} comma-separated ratios K_r,C_1,I_i,R_i,C_b, got {}",
-                parts.len()
-            ),
-        });
-    }
-    let mut v = [0.0; N_DESIGN];
-    for ((slot, part), name) in v.iter_mut().zip(&parts).zip(hemopt_core::hem::DESIGN_NAMES) {
-        *slot = part.parse::<f64>().map_err(|_| HemoptError::Input {
-            field: "--ratios".into(),
-            message: format!("{name} = `{part}` is not a number; allowed [0.5, 2]"),
-        })?;
-    }
-    Ok(DesignRatios::new(v)?)
 }
 
 /// An objective value with the work it took.
@@ -168,7 +146,7 @@ pub const X_REF: f64 = 1e-3;
 /// Model No. 3 for `design` over `profile`.
 pub fn single_model(
     cfg: &Config,
-    design: &DesignRatios<f64>,
+    design: &dyn Design<f64>,
     profile: SpeedProfile<f64>,
 ) -> Result<SingleMount<f64>, HemoptError> {
     let hem: HemParams<f64> = cfg.hem.params()?.with_design(design)?;
@@ -178,7 +156,7 @@ pub fn single_model(
 /// Model No. 2 for `design` over `profile`.
 pub fn powertrain_model(
     cfg: &Config,
-    design: &DesignRatios<f64>,
+    design: &dyn Design<f64>,
     profile: SpeedProfile<f64>,
 ) -> Result<PowertrainModel, HemoptError> {
     PowertrainModel::new(
@@ -194,7 +172,7 @@ pub fn powertrain_model(
 /// Model No. 1 for `design` over `profile`.
 pub fn full_model(
     cfg: &Config,
-    design: &DesignRatios<f64>,
+    design: &dyn Design<f64>,
     profile: SpeedProfile<f64>,
 ) -> Result<FullVehicleModel, HemoptError> {
     FullVehicleModel::new(
@@ -226,7 +204,7 @@ pub trait ModelVisitor {
 pub fn visit_model<V: ModelVisitor>(
     cfg: &Config,
     kind: ModelKind,
-    design: &DesignRatios<f64>,
+    design: &dyn Design<f64>,
     profile: SpeedProfile<f64>,
     v: V,
 ) -> Result<V::Out, HemoptError> {
@@ -277,7 +255,7 @@ impl ModelVisitor for ObjectiveVisitor {
 pub fn evaluate(
     cfg: &Config,
     kind: ModelKind,
-    design: &DesignRatios<f64>,
+    design: &dyn Design<f64>,
 ) -> Result<Evaluation, HemoptError> {
     let window = cfg.window()?;
     let profile = cfg.run_up.profile()?;

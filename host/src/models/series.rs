@@ -3,7 +3,7 @@
 //! length of a run.
 
 use hemopt_core::excitation::SpeedProfile;
-use hemopt_core::hem::DesignRatios;
+use hemopt_core::hem::Design;
 use hemopt_core::objective::{Model, Window};
 use hemopt_core::ode::Integrator;
 use hemopt_core::single::{SingleSolve, SINGLE_STATES, SINGLE_STATE_NAMES};
@@ -95,7 +95,7 @@ where
 pub fn simulate<S: FnMut(&[f64]) -> Result<(), HemoptError>>(
     cfg: &Config,
     kind: ModelKind,
-    design: &DesignRatios<f64>,
+    design: &dyn Design<f64>,
     profile: SpeedProfile<f64>,
     window: &Window<f64>,
     sink: S,

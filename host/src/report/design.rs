@@ -26,15 +26,16 @@ pub fn text(vars: &[DesignVariable]) -> String {
 mod tests {
     use super::*;
     use crate::config::Config;
+    use crate::config::DesignSpace;
     use crate::models::ModelKind;
-    use hemopt_core::hem::DesignRatios;
 
     #[test]
     fn every_variable_has_a_line_and_a_bound_has_a_note() {
-        let d = DesignRatios::new([0.5, 1.0, 1.0, 1.0, 1.0]).unwrap_or(DesignRatios::baseline());
+        let d = [0.5, 1.0, 1.0, 1.0, 1.0];
         let t = text(&crate::design::describe(
             &Config::default(),
             ModelKind::Single,
+            &DesignSpace::paper(),
             &d,
         ));
         assert_eq!(t.lines().filter(|l| l.contains("ratio")).count(), 6, "{t}");

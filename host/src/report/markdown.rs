@@ -6,6 +6,7 @@ use std::fmt::Write as _;
 use hemopt_core::hem::DESIGN_NAMES;
 
 use crate::config::Config;
+use crate::error::bound;
 use crate::reproduce::Reproduction;
 use crate::study;
 
@@ -44,10 +45,26 @@ pub fn report(cfg: &Config, r: &Reproduction) -> String {
         rayon::current_num_threads()
     );
     let rc = &cfg.run_up;
+    let space = cfg
+        .design_space()
+        .unwrap_or_else(|_| crate::config::DesignSpace::paper());
+    let bounds: Vec<String> = space
+        .variables()
+        .iter()
+        .map(|v| {
+            format!(
+                "{} in [{}, {}]",
+                v.spec.symbol,
+                bound(v.lower),
+                bound(v.upper)
+            )
+        })
+        .collect();
     let _ = writeln!(
         s,
-        "Run-up {:.0} → {:.0} rpm over {} s after {} s at the start speed; objective: band-limited (0–{} Hz) mean square of the driver-seat vertical acceleration (model No. 1) or of the vertical force transmitted to the ground (models No. 2 and 3); design ratios K_r, C_1, I_i, R_i, C_b in [0.5, 2]; DTS budget {} evaluations per model ({} / {} / {} made).\n",
+        "Run-up {:.0} → {:.0} rpm over {} s after {} s at the start speed; objective: band-limited (0–{} Hz) mean square of the driver-seat vertical acceleration (model No. 1) or of the vertical force transmitted to the ground (models No. 2 and 3); design ratios {}; DTS budget {} evaluations per model ({} / {} / {} made).\n",
         rc.rpm_start, rc.rpm_end, rc.t_ramp_s, rc.t_settle_s, cfg.objective.cutoff_hz,
+        bounds.join(", "),
         cfg.reproduce.budget, t.evaluations[0], t.evaluations[1], t.evaluations[2]
     );
     let _ = writeln!(
@@ -105,17 +122,35 @@ pub fn report(cfg: &Config, r: &Reproduction) -> String {
         g1 - a2,
         g1 - a3
     );
-    let kr: Vec<f64> = t
-        .rows
-        .iter()
-        .filter(|x| x.point == "G")
-        .map(|x| x.ratios[0])
-        .collect();
-    let _ = writeln!(
-        s,
-        "- The global optima put K_r at {} (paper: 0.51, 0.57, 0.51): a softer rubber is what every model asks for first.",
-        kr.iter().map(|k| format!("{k:.2}")).collect::<Vec<_>>().join(", ")
-    );
+    if let Some(k) = t.variables.iter().position(|v| *v == "k_r") {
+        let kr: Vec<String> = t
+            .rows
+            .iter()
+            .filter(|x| x.point == "G")
+            .filter_map(|x| x.ratios.get(k))
+            .map(|r| format!("{r:.2}"))
+            .collect();
+        let _ = writeln!(
+            s,
+            "- The global optima put K_r at {} (paper: 0.51, 0.57, 0.51): a softer rubber is what every model asks for first.",
+            kr.join(", ")
+        );
+    }
+    for row in t.rows.iter().filter(|x| x.point == "G") {
+        let Ok(kind) = crate::models::ModelKind::from_number(row.model) else {
+            continue;
+        };
+        let notes =
+            crate::design::bound_notes(&crate::design::describe(cfg, kind, &space, &row.ratios));
+        if !notes.is_empty() {
+            let _ = writeln!(
+                s,
+                "- Model No. {}'s global optimum: {}.",
+                row.model,
+                notes.join("; ")
+            );
+        }
+    }
     let best_transfer = t
         .rows
         .iter()

@@ -18,22 +18,21 @@ pub fn names() -> Vec<String> {
 /// Table I as a Markdown table.
 pub fn markdown(t: &Table1) -> String {
     let mut s = String::new();
+    let n = t.symbols.len();
     let _ = writeln!(
         s,
-        "| model | point | K_r | C_1 | I_i | R_i | C_b | improvement in own model (%) | improvement in reference model No. 1 (%) |"
+        "| model | point | {} | improvement in own model (%) | improvement in reference model No. 1 (%) |",
+        t.symbols.join(" | ")
     );
-    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(s, "|---|---|{}---|---|", "---|".repeat(n));
     for r in &t.rows {
+        let ratios: Vec<String> = r.ratios.iter().map(|x| format!("{x:.2}")).collect();
         let _ = writeln!(
             s,
-            "| {} | {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} |",
+            "| {} | {} | {} | {:.2} | {:.2} |",
             r.model,
             r.point,
-            r.ratios[0],
-            r.ratios[1],
-            r.ratios[2],
-            r.ratios[3],
-            r.ratios[4],
+            ratios.join(" | "),
             r.improvement_own_percent,
             r.improvement_reference_percent
         );
@@ -41,29 +40,29 @@ pub fn markdown(t: &Table1) -> String {
     for a in &t.averages {
         let _ = writeln!(
             s,
-            "| {} | average | | | | | | | {:.2} |",
-            a.model, a.improvement_reference_percent
+            "| {} | average | {}| {:.2} |",
+            a.model,
+            "| ".repeat(n + 1),
+            a.improvement_reference_percent
         );
     }
     s
 }
 
-/// Table I as CSV.
+/// Table I as CSV: a column per design variable, its ratio.
 pub fn csv(t: &Table1) -> String {
-    let mut csv = String::from(
-        "model,point,K_r,C_1,I_i,R_i,C_b,improvement_own_percent,improvement_reference_percent\n",
+    let mut csv = format!(
+        "model,point,{},improvement_own_percent,improvement_reference_percent\n",
+        t.symbols.join(",")
     );
     for r in &t.rows {
+        let ratios: Vec<String> = r.ratios.iter().map(|x| x.to_string()).collect();
         let _ = writeln!(
             csv,
-            "{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{}",
             r.model,
             r.point,
-            r.ratios[0],
-            r.ratios[1],
-            r.ratios[2],
-            r.ratios[3],
-            r.ratios[4],
+            ratios.join(","),
             r.improvement_own_percent,
             r.improvement_reference_percent
         );

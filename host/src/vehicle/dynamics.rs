@@ -314,12 +314,12 @@ impl Dynamics {
     }
 }
 
-/// The mount fluid after the design ratios (`HemParams::with_design`) and the
-/// rubber scale `K_r` for the per-direction rubber.
+/// The mount fluid after the design's ratios (`HemParams::with_design`) and the
+/// scale of the per-direction rubber (its ratios on K_r and C_r).
 pub(crate) fn design(
     hem: &HemParams<f64>,
-    ratios: &hemopt_core::hem::DesignRatios<f64>,
-) -> Result<(HemParams<f64>, f64), VehicleError> {
-    let fluid = hem.with_design(ratios)?;
-    Ok((fluid, ratios.values()[0]))
+    design: &(impl hemopt_core::hem::Design<f64> + ?Sized),
+) -> Result<(HemParams<f64>, super::structure::RubberScale), VehicleError> {
+    let fluid = hem.with_design(design)?;
+    Ok((fluid, super::structure::RubberScale::of(design)))
 }

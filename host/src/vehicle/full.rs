@@ -10,7 +10,7 @@
 //! `ẍ_s + z_seat θ̈_sy − y_seat θ̈_sz` (m/s²).
 
 use hemopt_core::excitation::SpeedProfile;
-use hemopt_core::hem::{DesignRatios, HemParams};
+use hemopt_core::hem::{Design, HemParams};
 use hemopt_core::objective::Model;
 use hemopt_core::ode::System;
 use serde::Serialize;
@@ -71,12 +71,12 @@ impl FullVehicleModel {
     pub fn new(
         cfg: &VehicleConfig,
         hem: &HemParams<f64>,
-        ratios: &DesignRatios<f64>,
+        ratios: &(impl Design<f64> + ?Sized),
         forcing: EngineCoefficients,
         profile: SpeedProfile<f64>,
     ) -> Result<Self, VehicleError> {
-        let (fluid, k_scale) = design(hem, ratios)?;
-        let st = Structure::full(cfg, k_scale)?;
+        let (fluid, rubber) = design(hem, ratios)?;
+        let st = Structure::full(cfg, rubber)?;
         Ok(FullVehicleModel {
             dynamics: Dynamics::new(st, fluid, forcing, profile)?,
         })

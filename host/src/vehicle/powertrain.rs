@@ -9,7 +9,7 @@
 //! mounts (rubber plus the fluid part of eq. (7)), positive pushing the ground down.
 
 use hemopt_core::excitation::SpeedProfile;
-use hemopt_core::hem::{DesignRatios, HemParams};
+use hemopt_core::hem::{Design, HemParams};
 use hemopt_core::objective::Model;
 use hemopt_core::ode::System;
 use serde::Serialize;
@@ -66,12 +66,12 @@ impl PowertrainModel {
     pub fn new(
         cfg: &PowertrainConfig,
         hem: &HemParams<f64>,
-        ratios: &DesignRatios<f64>,
+        ratios: &(impl Design<f64> + ?Sized),
         forcing: EngineCoefficients,
         profile: SpeedProfile<f64>,
     ) -> Result<Self, VehicleError> {
-        let (fluid, k_scale) = design(hem, ratios)?;
-        let st = Structure::powertrain(cfg, k_scale)?;
+        let (fluid, rubber) = design(hem, ratios)?;
+        let st = Structure::powertrain(cfg, rubber)?;
         Ok(PowertrainModel {
             dynamics: Dynamics::new(st, fluid, forcing, profile)?,
         })

@@ -9,6 +9,32 @@ use super::algebra::skew;
 use super::config::{MountConfig, PowertrainConfig, VehicleConfig};
 use super::frame::{nvh_to_paper, tensor_nvh_to_paper};
 use super::VehicleError;
+use hemopt_core::hem::{hem_index, Design};
+
+/// Factors on the rubber of every mount: the design's ratios on K_r and C_r
+/// (each mount's stiffness and damping per direction, `[[vehicle.powertrain.mounts]]`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RubberScale {
+    /// Factor on every rubber stiffness.
+    pub stiffness: f64,
+    /// Factor on every rubber damping.
+    pub damping: f64,
+}
+
+impl RubberScale {
+    /// The rubber as configured.
+    pub const ONE: RubberScale = RubberScale {
+        stiffness: 1.0,
+        damping: 1.0,
+    };
+    /// The design's ratios on K_r and C_r.
+    pub fn of(design: &(impl Design<f64> + ?Sized)) -> Self {
+        RubberScale {
+            stiffness: design.ratio(hem_index("k_r")),
+            damping: design.ratio(hem_index("c_r")),
+        }
+    }
+}
 
 /// Geometry and rubber of one mount in the mechanical coordinates.
 #[derive(Debug, Clone)]
@@ -17,7 +43,7 @@ pub struct MountLink {
     pub(crate) d_map: Vec<f64>,
     /// Rubber stiffness per paper direction (N/m), after the K_r ratio.
     pub(crate) k: [f64; 3],
-    /// Rubber damping per paper direction (N·s/m).
+    /// Rubber damping per paper direction (N·s/m), after the C_r ratio.
     pub(crate) c: [f64; 3],
     /// Mount axis `n` (paper frame, base → engine).
     pub(crate) axis: [f64; 3],
@@ -91,7 +117,7 @@ impl Structure {
 
     /// Add a mount whose engine point is `r` (about the engine CG) and whose base
     /// point moves as `base_map` (3×n, may be all zero for the ground).
-    fn add_mount(&mut self, m: &MountConfig, k_scale: f64, base_map: &[f64]) {
+    fn add_mount(&mut self, m: &MountConfig, rubber: RubberScale, base_map: &[f64]) {
         let n = self.n;
         let r = nvh_to_paper(m.position_m);
         let sk = skew(r);
@@ -106,8 +132,8 @@ impl Structure {
                 d_map[a * n + j] -= base_map[a * n + j];
             }
         }
-        let k = nvh_to_paper(m.stiffness_n_per_m).map(|x| x * k_scale);
-        let c = nvh_to_paper(m.damping_n_s_per_m);
+        let k = nvh_to_paper(m.stiffness_n_per_m).map(|x| x * rubber.stiffness);
+        let c = nvh_to_paper(m.damping_n_s_per_m).map(|x| x * rubber.damping);
         let alpha = m.axis_angle_deg.to_radians();
         let axis = [alpha.sin(), alpha.cos(), 0.0];
         // K += Dᵀ diag(k) D, C += Dᵀ diag(c) D
@@ -147,20 +173,20 @@ impl Structure {
     }
 
     /// Model No. 2: the engine on three mounts to the ground.
-    pub fn powertrain(pt: &PowertrainConfig, k_scale: f64) -> Result<Self, VehicleError> {
+    pub fn powertrain(pt: &PowertrainConfig, rubber: RubberScale) -> Result<Self, VehicleError> {
         pt.validate()?;
         let n = 6;
         let mut s = Structure::new_empty(n, ENGINE_DOFS.to_vec());
         s.add_engine_mass(pt);
         let ground = vec![0.0; 3 * n];
         for m in &pt.mounts {
-            s.add_mount(m, k_scale, &ground);
+            s.add_mount(m, rubber, &ground);
         }
         Ok(s)
     }
 
     /// Model No. 1: engine (0..6), body heave/roll/pitch (6..9), wheels (9..13).
-    pub fn full(cfg: &VehicleConfig, k_scale: f64) -> Result<Self, VehicleError> {
+    pub fn full(cfg: &VehicleConfig, rubber: RubberScale) -> Result<Self, VehicleError> {
         cfg.validate()?;
         let n = 13;
         let mut names = ENGINE_DOFS.to_vec();
@@ -191,7 +217,7 @@ impl Structure {
             base[8] = -rp[1]; // x: − y' θ_sz
             base[n + 8] = rp[0]; // y: + x' θ_sz
             base[2 * n + 7] = -rp[0]; // z: − x' θ_sy
-            s.add_mount(m, k_scale, &base);
+            s.add_mount(m, rubber, &base);
         }
         // Suspensions and tyres, eqs. (12), (16): δ = x_s + z θ_sy − y θ_sz − x_u
         let wheels = cfg.suspension.wheels();
