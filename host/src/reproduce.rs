@@ -301,6 +301,9 @@ pub fn fig4(cfg: &Config, t: &Table1) -> Result<Fig4, HemoptError> {
 /// it).
 pub fn reproduce(cfg: &Config, opts: &ReproduceOptions) -> Result<Reproduction, HemoptError> {
     let cfg = if opts.quick { cfg.quick() } else { cfg.clone() };
+    // The optimizations search the whole design box: refuse one they cannot
+    // before the parameter study's minutes.
+    cfg.design_space()?.check_box(&cfg.hem)?;
     let start = std::time::Instant::now();
     let mut times = [0.0; 4];
     stage(opts.progress, "parameter study (Fig. 3)");

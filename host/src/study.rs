@@ -58,6 +58,7 @@ pub fn optimize(
     progress: bool,
 ) -> Result<OptimizeReport, HemoptError> {
     let space = cfg.design_space()?;
+    space.check_box(&cfg.hem)?;
     // DTS works on arrays of a fixed length: one search per number of variables.
     macro_rules! by_dimension {
         ($($n:literal)*) => {

@@ -419,12 +419,20 @@ fn cases() -> Vec<Case> {
             "design.variables",
             "twice",
         ),
-        toml(
-            "design variable whose value is zero",
-            "[design]\nvariables = [\"r_i_turb\"]\n",
-            "design.variables",
-            "hem.r_i_turb = 0",
-        ),
+        Case {
+            what: "design variable whose value is zero, searched",
+            args: &["optimize", "--model", "3", "--budget", "5"],
+            config: Some("[design]\nvariables = [\"r_i_turb\"]\n"),
+            field: "design.variables",
+            value: "hem.r_i_turb = 0",
+        },
+        Case {
+            what: "design bound taking a parameter out of its range, searched",
+            args: &["optimize", "--model", "3", "--budget", "5"],
+            config: Some("[hem]\nk_r = 1e9\n"),
+            field: "design.bounds.k_r",
+            value: "2e9",
+        },
         toml(
             "no design variables",
             "[design]\nvariables = []\n",

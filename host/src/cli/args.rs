@@ -89,3 +89,11 @@ pub fn model(n: i64) -> Result<ModelKind, HemoptError> {
         )),
     }
 }
+
+/// The file name of `p` (empty when it has none: the stage refuses it).
+pub fn file_name(p: &std::path::Path) -> String {
+    p.file_name()
+        .and_then(|n| n.to_str())
+        .unwrap_or_default()
+        .to_string()
+}

@@ -85,8 +85,8 @@ pub fn run(ctx: &Ctx, a: &DynstiffArgs) -> Result<(), HemoptError> {
             Some("check the mount's parameters".into()),
         )
     })?;
-    let svg_name = file_name(&a.out);
-    let csv_name = file_name(&csv_path);
+    let svg_name = args::file_name(&a.out);
+    let csv_name = args::file_name(&csv_path);
     stage.write(&svg_name, &crate::report::dynstiff::svg(amp_mm, &pts)?)?;
     stage.write(&csv_name, &crate::report::dynstiff::csv(&pts)?)?;
     stage.publish()?;
@@ -117,11 +117,4 @@ pub fn run(ctx: &Ctx, a: &DynstiffArgs) -> Result<(), HemoptError> {
         let _ = writeln!(s, "wrote {} and {}", a.out.display(), csv_path.display());
         emit(&s)
     }
-}
-
-fn file_name(p: &std::path::Path) -> String {
-    p.file_name()
-        .and_then(|n| n.to_str())
-        .unwrap_or_default()
-        .to_string()
 }

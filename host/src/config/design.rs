@@ -78,10 +78,10 @@ fn input(field: impl Into<String>, message: impl Into<String>) -> HemoptError {
 }
 
 impl DesignConfig {
-    /// Validate against the mount `hem`: known, distinct keys of nonzero value;
-    /// bounds `0 < lower < upper ≤ 100` that keep the parameter in its allowed
-    /// range; bounds only for variables.
-    pub fn space(&self, hem: &HemConfig) -> Result<DesignSpace, HemoptError> {
+    /// Validate: 1 to [`MAX_VARIABLES`] known, distinct keys; bounds
+    /// `0 < lower < upper ≤ 100`, only for variables. Whether the mount can be
+    /// searched over the whole box is [`DesignSpace::check_box`].
+    pub fn space(&self) -> Result<DesignSpace, HemoptError> {
         let n = self.variables.len();
         if n == 0 || n > MAX_VARIABLES {
             return Err(input(
@@ -107,13 +107,6 @@ impl DesignConfig {
                     format!("`{name}` is given twice: name each variable once"),
                 ));
             }
-            let value = hem.get(name).unwrap_or(0.0);
-            if value == 0.0 {
-                return Err(input(
-                    "design.variables",
-                    format!("{} = 0: a ratio cannot change it; give it a value first or choose another variable", spec.path),
-                ));
-            }
             let [lower, upper] = self
                 .bounds
                 .get(name)
@@ -135,21 +128,6 @@ impl DesignConfig {
                         bound(MAX_RATIO)
                     ),
                 ));
-            }
-            for (end, r) in [("lower", lower), ("upper", upper)] {
-                if spec.check(value * r).is_err() {
-                    return Err(input(
-                        field.clone(),
-                        format!(
-                            "the {end} ratio {} puts {} at {} {}, outside its allowed range {}",
-                            bound(r),
-                            spec.path,
-                            bound(value * r),
-                            spec.unit,
-                            super::hem::range_text(spec)
-                        ),
-                    ));
-                }
             }
             vars.push(Variable {
                 index,
@@ -190,6 +168,43 @@ impl DesignConfig {
 }
 
 impl DesignSpace {
+    /// Refuse a box the mount `hem` cannot be searched over: a variable whose
+    /// value is 0 (no ratio changes it), or a bound that takes a parameter out
+    /// of its allowed range. A search (`optimize`, `reproduce`) asks this; one
+    /// design is checked by itself when it is applied.
+    pub fn check_box(&self, hem: &HemConfig) -> Result<(), HemoptError> {
+        for v in &self.vars {
+            let spec = v.spec;
+            let value = hem.get(spec.name).unwrap_or(0.0);
+            if value == 0.0 {
+                return Err(input(
+                    "design.variables",
+                    format!(
+                        "{} = 0: a ratio cannot change it; give it a value first or choose another variable",
+                        spec.path
+                    ),
+                ));
+            }
+            for (end, r) in [("lower", v.lower), ("upper", v.upper)] {
+                if spec.check(value * r).is_err() {
+                    return Err(input(
+                        format!("design.bounds.{}", spec.name),
+                        format!(
+                            "the {end} ratio {} puts {} at {} {}, outside its allowed range {}; narrow the bound or change {}",
+                            bound(r),
+                            spec.path,
+                            bound(value * r),
+                            spec.unit,
+                            super::hem::range_text(spec),
+                            spec.path
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// The paper's space: K_r, C_1, I_i, R_i, C_b, each in `[0.5, 2]`.
     pub fn paper() -> Self {
         DesignSpace {
@@ -334,7 +349,10 @@ mod tests {
     use hemopt_core::hem::DesignRatios;
 
     fn refused(d: &DesignConfig) -> String {
-        match d.space(&HemConfig::default()) {
+        match d
+            .space()
+            .and_then(|s| s.check_box(&HemConfig::default()).map(|()| s))
+        {
             Err(HemoptError::Input { field, message }) => format!("{field}: {message}"),
             other => format!("accepted: {other:?}"),
         }
@@ -342,7 +360,7 @@ mod tests {
 
     #[test]
     fn the_default_is_the_paper_s_space_and_applies_as_the_paper_s_ratios() {
-        let space = DesignConfig::default().space(&HemConfig::default());
+        let space = DesignConfig::default().space();
         assert_eq!(space.as_ref().ok(), Some(&DesignSpace::paper()));
         let space = DesignSpace::paper();
         let r = [0.5, 1.3, 2.0, 0.9, 0.7];
@@ -362,7 +380,7 @@ mod tests {
             variables: vec!["i_d".into(), "k_r".into(), "c_2".into()],
             bounds: BTreeMap::from([("i_d".into(), [0.25, 4.0])]),
         };
-        let Ok(space) = d.space(&HemConfig::default()) else {
+        let Ok(space) = d.space() else {
             panic!("{}", refused(&d));
         };
         assert_eq!(space.symbols(), "I_d,K_r,C_2");
@@ -417,8 +435,11 @@ mod tests {
         if let Some(x) = hem.get_mut("x_0") {
             *x = 0.01;
         }
-        let e = d
-            .space(&hem)
+        let e = d.space().err().map(|e| e.to_string()).unwrap_or_default();
+        assert!(e.is_empty(), "{e}");
+        let space = d.space().unwrap_or_else(|_| DesignSpace::paper());
+        let e = space
+            .check_box(&hem)
             .err()
             .map(|e| e.to_string())
             .unwrap_or_default();
@@ -426,7 +447,7 @@ mod tests {
             e.contains("design.bounds.x_0") && e.contains("upper ratio 20"),
             "{e}"
         );
-        assert!(d.space(&HemConfig::default()).is_ok());
+        assert!(space.check_box(&HemConfig::default()).is_ok());
         let mut d = DesignConfig::default();
         d.bounds.insert("i_d".into(), [0.5, 2.0]);
         assert!(refused(&d).starts_with("design.bounds.i_d: `i_d` is not a design variable"));

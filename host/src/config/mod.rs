@@ -415,9 +415,9 @@ impl Config {
         c
     }
 
-    /// The design variables, validated against the mount.
+    /// The design variables, validated.
     pub fn design_space(&self) -> Result<DesignSpace, HemoptError> {
-        self.design.space(&self.hem)
+        self.design.space()
     }
 
     /// The objective's sampling window over the run-up.

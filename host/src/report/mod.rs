@@ -8,9 +8,11 @@
 //! - [`markdown`]: `report.md`, the reproduction against the paper;
 //! - [`dynstiff`]: the dynamic-stiffness sweep (SVG, CSV);
 //! - [`design`]: a design as text, each variable with its value and bounds;
+//! - [`campbell`]: the Campbell diagram of the damped modes (SVG);
 //! - [`csv`]: CSV documents of numbers;
 //! - [`reproduction_files`]: every document of `hemopt reproduce` as one set.
 
+pub mod campbell;
 pub mod csv;
 pub mod design;
 pub mod dynstiff;

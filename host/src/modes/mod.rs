@@ -16,6 +16,9 @@
 //! mode is described by the share of its kinetic energy `φ_k (M φ)_k / φᵀMφ` in each
 //! coordinate.
 
+pub mod campbell;
+pub mod damped;
+
 use hemopt_core::hem::{Design, DesignRatios, HemParams};
 use hemopt_core::linalg::{lu_factor, lu_solve};
 use serde::Serialize;
