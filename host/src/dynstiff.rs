@@ -15,6 +15,15 @@ use hemopt_core::ode::{Integrator, Rosenbrock, RosenbrockMethod, Tolerances};
 use hemopt_core::OdeError;
 use serde::Serialize;
 
+/// The lowest frequency of a measurement (Hz): down to a quasi-static 1 mHz;
+/// below, the first harmonic is the static stiffness, and periods of 1e300 s
+/// only overflow the integrator's time.
+pub const MIN_FREQUENCY_HZ: f64 = 1e-3;
+/// The highest frequency of a measurement (Hz).
+pub const MAX_FREQUENCY_HZ: f64 = 2000.0;
+/// The largest displacement amplitude of a measurement (mm).
+pub const MAX_AMPLITUDE_MM: f64 = 10.0;
+
 /// Settings of a dynamic-stiffness measurement.
 #[derive(Debug, Clone, Copy)]
 pub struct DynStiffSettings {
@@ -66,14 +75,32 @@ pub struct DynStiffPoint {
     pub x_d_peak_m: f64,
 }
 
+/// A fluid state at the start of an excitation cycle (`ωt` a multiple of 2π).
+pub type CycleState = [f64; HEM_STATES];
+
 /// Measure the dynamic stiffness of `hem` at `frequency_hz` and displacement
-/// amplitude `amplitude_m`.
+/// amplitude `amplitude_m`, from the fluid at rest.
 pub fn measure(
     hem: &HemParams<f64>,
     amplitude_m: f64,
     frequency_hz: f64,
     settings: &DynStiffSettings,
 ) -> Result<DynStiffPoint, OdeError> {
+    measure_from(hem, amplitude_m, frequency_hz, settings, &[0.0; HEM_STATES]).map(|(p, _)| p)
+}
+
+/// [`measure`] from the fluid state `start` at the start of a cycle; also
+/// returns the state at the end of the last cycle simulated. A start near the
+/// periodic response (e.g. that of a mount with nearly the same parameters, as
+/// in a fit) reaches steady state in fewer cycles and leaves a smaller transient
+/// in the result than a start from rest.
+pub fn measure_from(
+    hem: &HemParams<f64>,
+    amplitude_m: f64,
+    frequency_hz: f64,
+    settings: &DynStiffSettings,
+    start: &CycleState,
+) -> Result<(DynStiffPoint, CycleState), OdeError> {
     let omega = 2.0 * std::f64::consts::PI * frequency_hz;
     let shaker = Shaker {
         hem: *hem,
@@ -87,7 +114,7 @@ pub fn measure(
     let tol = Tolerances::new(settings.rtol, atol, 1e-14, period / 8.0)
         .map_err(|_| OdeError::InvalidSpan)?;
     let mut integ = Rosenbrock::adaptive(RosenbrockMethod::Rodas4, tol);
-    let mut y = [0.0; HEM_STATES];
+    let mut y = *start;
     let mut t = 0.0;
     let n = settings.samples_per_cycle.max(8);
     let dt = period / n as f64;
@@ -130,7 +157,7 @@ pub fn measure(
     }
     let k1 = last.0 / amplitude_m;
     let k2 = last.1 / amplitude_m;
-    Ok(DynStiffPoint {
+    let point = DynStiffPoint {
         frequency_hz,
         stiffness_n_per_m: (k1 * k1 + k2 * k2).sqrt(),
         loss_angle_deg: k2.atan2(k1).to_degrees(),
@@ -139,7 +166,8 @@ pub fn measure(
         cycles,
         steady,
         x_d_peak_m: x_d_peak,
-    })
+    };
+    Ok((point, y))
 }
 
 /// Logarithmically spaced frequencies from `fmin` to `fmax` (Hz), `points` of them.

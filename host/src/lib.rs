@@ -20,6 +20,8 @@
 //!   model does not use, refused;
 //! - [`dynstiff`], [`modes`]: the mount on a shaker; natural frequencies of the
 //!   linearized vehicle models;
+//! - [`fit`]: mount parameters fitted to measured dynamic stiffness (the mount
+//!   on the shaker as the forward model);
 //! - [`dts_driver`], [`dtsbench`]: the core's DTS driven in parallel batches; DTS on
 //!   the classical test functions;
 //! - [`study`], [`reproduce`]: the paper's parameter study, optimizations, Table I
@@ -38,6 +40,7 @@ pub mod dtsbench;
 pub mod dynstiff;
 pub mod engine;
 pub mod error;
+pub mod fit;
 pub mod models;
 pub mod modes;
 pub mod output;

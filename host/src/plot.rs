@@ -11,6 +11,10 @@ pub struct Series {
     pub name: String,
     /// Points (x, y).
     pub points: Vec<(f64, f64)>,
+    /// Drawn as marks (measured points) instead of a line. Lines and marked
+    /// series each go through the colours in order, so the k-th marked series
+    /// has the colour of the k-th line.
+    pub marks: bool,
 }
 
 /// A chart panel: axes labels and curves.
@@ -90,21 +94,31 @@ where
                 .y_desc(panel.y_label.as_str())
                 .draw()
                 .map_err(draw_err)?;
-            for (k, s) in panel.series.iter().enumerate() {
-                let color = COLORS[k % COLORS.len()];
-                chart
-                    .draw_series(LineSeries::new(
-                        s.points
-                            .iter()
-                            .copied()
-                            .filter(|(x, y)| x.is_finite() && y.is_finite()),
-                        color.stroke_width(2),
-                    ))
-                    .map_err(draw_err)?
-                    .label(s.name.as_str())
-                    .legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                    });
+            let (mut lines, mut marked) = (0, 0);
+            for s in &panel.series {
+                let k = if s.marks { &mut marked } else { &mut lines };
+                let color = COLORS[*k % COLORS.len()];
+                *k += 1;
+                let finite = s
+                    .points
+                    .iter()
+                    .copied()
+                    .filter(|(x, y)| x.is_finite() && y.is_finite());
+                if s.marks {
+                    chart
+                        .draw_series(finite.map(|p| Circle::new(p, 3, color.stroke_width(1))))
+                        .map_err(draw_err)?
+                        .label(s.name.as_str())
+                        .legend(move |(x, y)| Circle::new((x + 10, y), 3, color.stroke_width(1)));
+                } else {
+                    chart
+                        .draw_series(LineSeries::new(finite, color.stroke_width(2)))
+                        .map_err(draw_err)?
+                        .label(s.name.as_str())
+                        .legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                        });
+                }
             }
             if panel.series.len() > 1 {
                 chart

@@ -815,6 +815,68 @@ fn cases() -> Vec<Case> {
             "--work-limit",
             "0",
         ),
+        // ----- fit: measured data and parameters
+        cli(
+            "fit data without a loss-angle column",
+            &["fit", "--data", "noloss.csv"],
+            "--data",
+            "noloss.csv has no loss angle column",
+        ),
+        cli(
+            "fit data column in an unknown unit",
+            &["fit", "--data", "rpm.csv"],
+            "--data",
+            "rpm.csv line 1, column 1 (frequency_rpm)",
+        ),
+        cli(
+            "fit data cell not a number",
+            &["fit", "--data", "good.csv", "--data", "cell.csv"],
+            "--data",
+            "cell.csv line 3, column stiffness_n_per_m: `abc`",
+        ),
+        cli(
+            "fit data frequency negative",
+            &["fit", "--data", "negative.csv"],
+            "--data",
+            "negative.csv line 2, column frequency_hz: -5",
+        ),
+        cli(
+            "fit data file empty",
+            &["fit", "--data", "empty.csv"],
+            "--data",
+            "empty.csv is empty",
+        ),
+        cli(
+            "fit data file missing",
+            &["fit", "--data", "nowhere.csv"],
+            "--data",
+            "nowhere.csv",
+        ),
+        cli(
+            "fit data file given twice",
+            &["fit", "--data", "good.csv", "--data", "good.csv"],
+            "--data",
+            "given twice",
+        ),
+        cli(
+            "fit parameter unknown",
+            &["fit", "--data", "good.csv", "--params", "k_r,k_x"],
+            "--params",
+            "`k_x` is not a key of [hem]",
+        ),
+        cli(
+            "fit parameter repeated",
+            &["fit", "--data", "good.csv", "--params", "k_r,c_r,k_r"],
+            "--params",
+            "`k_r` is given twice",
+        ),
+        cli(
+            "fit with more parameters than data",
+            &["fit", "--data", "good.csv"],
+            "--data",
+            "2 measured points",
+        ),
+        cli("fit without data", &["fit"], "--data", ""),
         toml(
             "table given twice",
             "[hem]\nk_r = 1e5\n[hem]\nc_r = 1.0\n",
@@ -835,6 +897,32 @@ fn cases() -> Vec<Case> {
         ),
     ]
 }
+
+/// Measured dynamic stiffness for `hemopt fit`, good and bad, written into
+/// every case's working directory.
+const FIT_DATA: [(&str, &str); 6] = [
+    (
+        "good.csv",
+        "frequency_hz,amplitude_mm,stiffness_n_per_m,loss_angle_deg\n10,1,5e5,10\n20,1,6e5,20\n",
+    ),
+    (
+        "noloss.csv",
+        "frequency_hz,amplitude_mm,stiffness_n_per_m\n10,1,5e5\n",
+    ),
+    (
+        "rpm.csv",
+        "frequency_rpm,amplitude_mm,stiffness_n_per_m,loss_angle_deg\n600,1,5e5,10\n",
+    ),
+    (
+        "cell.csv",
+        "frequency_hz,amplitude_mm,stiffness_n_per_m,loss_angle_deg\n10,1,5e5,10\n20,1,abc,20\n",
+    ),
+    (
+        "negative.csv",
+        "frequency_hz,amplitude_mm,stiffness_n_per_m,loss_angle_deg\n-5,1,5e5,10\n",
+    ),
+    ("empty.csv", ""),
+];
 
 /// Every path under `dir` (relative), files and folders.
 fn tree(dir: &Path) -> BTreeSet<PathBuf> {
@@ -867,6 +955,9 @@ fn run(case: &Case) -> Outcome {
     std::os::unix::fs::symlink("blocker", dir.path().join("link")).unwrap();
     std::os::unix::fs::symlink("nowhere", dir.path().join("dangling")).unwrap();
     std::os::unix::fs::symlink("folder", dir.path().join("dirlink")).unwrap();
+    for (name, text) in FIT_DATA {
+        std::fs::write(dir.path().join(name), text).unwrap();
+    }
     let mut args: Vec<&str> = Vec::new();
     if let Some(text) = case.config {
         std::fs::write(dir.path().join("c.toml"), text).unwrap();

@@ -37,22 +37,19 @@ pub struct DynstiffArgs {
     pub out: PathBuf,
 }
 
-/// The lowest frequency of a sweep (Hz).
-pub const MIN_FREQUENCY_HZ: f64 = 1e-3;
-
 /// Run `hemopt dynstiff`.
 pub fn run(ctx: &Ctx, a: &DynstiffArgs) -> Result<(), HemoptError> {
-    let amp_mm = args::open_closed("--amplitude-mm", a.amplitude_mm, 0.0, 10.0)?;
-    // Down to a quasi-static 1 mHz: below, the first harmonic is the static
-    // stiffness, and periods of 1e300 s only overflow the integrator's time.
+    use crate::dynstiff::{MAX_AMPLITUDE_MM, MAX_FREQUENCY_HZ, MIN_FREQUENCY_HZ};
+    let amp_mm = args::open_closed("--amplitude-mm", a.amplitude_mm, 0.0, MAX_AMPLITUDE_MM)?;
     let fmin = args::closed("--fmin", a.fmin, MIN_FREQUENCY_HZ, 1000.0)?;
-    let fmax = args::open_closed("--fmax", a.fmax, fmin, 2000.0).map_err(|_| {
+    let fmax = args::open_closed("--fmax", a.fmax, fmin, MAX_FREQUENCY_HZ).map_err(|_| {
         args::input(
             "--fmax",
             format!(
-                "{} must exceed --fmin {} and be at most 2000",
+                "{} must exceed --fmin {} and be at most {}",
                 num(a.fmax),
-                num(fmin)
+                num(fmin),
+                num(MAX_FREQUENCY_HZ)
             ),
         )
     })?;
@@ -88,7 +85,7 @@ pub fn run(ctx: &Ctx, a: &DynstiffArgs) -> Result<(), HemoptError> {
     let svg_name = file_name(&a.out);
     let csv_name = file_name(&csv_path);
     stage.write(&svg_name, &crate::report::dynstiff::svg(amp_mm, &pts)?)?;
-    stage.write(&csv_name, &crate::report::dynstiff::csv(&pts)?)?;
+    stage.write(&csv_name, &crate::report::dynstiff::csv(amp_mm, &pts)?)?;
     stage.publish()?;
     if ctx.json {
         emit_json(&json!({

@@ -21,6 +21,7 @@ pub mod args;
 mod config_cmd;
 mod dts_bench;
 mod dynstiff;
+mod fit;
 mod modes;
 mod objective;
 mod optimize;
@@ -87,6 +88,8 @@ pub enum Command {
     DtsBench(dts_bench::DtsBenchArgs),
     /// Natural frequencies of the linearized model No. 1 or 2 (decoupler locked).
     Modes(modes::ModesArgs),
+    /// Mount parameters fitted to measured dynamic stiffness (CSV).
+    Fit(fit::FitArgs),
 }
 
 /// What every command gets: the configuration, the output mode, the ceiling.
@@ -183,6 +186,7 @@ pub fn run(cli: Cli) -> Result<(), HemoptError> {
         Command::Study(a) => study::run(&ctx, &a),
         Command::DtsBench(a) => dts_bench::run(&ctx, &a),
         Command::Modes(a) => modes::run(&ctx, &a),
+        Command::Fit(a) => fit::run(&ctx, &a),
         Command::Config(a) => config_cmd::run(&ctx, &a),
     }
 }

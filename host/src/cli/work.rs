@@ -365,6 +365,41 @@ fn dts_evaluation_cost(dim: usize) -> f64 {
     1.1e-7 * (1.0 + dim as f64)
 }
 
+/// Cycles of one point of a fit's evaluation after the first: it starts from
+/// the periodic state of nearly the same mount (measured: 4.8 CPU-ms per point
+/// and evaluation on average, `docs/fit.md`, less than one cycle of
+/// [`DYNSTIFF_CYCLE_COST`]; 8 leaves room).
+const FIT_WARM_CYCLES: f64 = 8.0;
+
+/// A fit of `parameters` to `points` measured points from `starts` starts of
+/// at most `iterations` Jacobians each: every start's first evaluation from
+/// rest (each point up to its cycle limit), then `parameters + 1`
+/// evaluations per iteration, each point from the last periodic state.
+pub fn fit(
+    points: usize,
+    parameters: usize,
+    starts: usize,
+    iterations: usize,
+    s: &crate::dynstiff::DynStiffSettings,
+) -> Work {
+    let (p, n) = (points as f64, parameters as f64);
+    let per_start =
+        p * s.max_cycles as f64 + (iterations as f64 * (n + 1.0) + n) * p * FIT_WARM_CYCLES;
+    let cycles = starts as f64 * per_start;
+    Work {
+        steps: cycles,
+        cpu_seconds: cycles * DYNSTIFF_CYCLE_COST,
+        what: format!(
+            "{} starts of up to {} iterations over {} points for {} parameters; lower --starts, give fewer points or fewer --params",
+            int(starts as f64),
+            int(iterations as f64),
+            int(p),
+            int(n)
+        ),
+        unit: "mount cycles",
+    }
+}
+
 /// `runs` DTS runs of at most `budget` evaluations (default: the DTS budget).
 pub fn dts_bench(runs: u64, budget: Option<u64>, dim: usize) -> Work {
     let per_run = budget

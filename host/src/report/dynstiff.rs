@@ -11,8 +11,18 @@ pub fn title(amplitude_mm: f64) -> String {
     format!("HEM dynamic stiffness, amplitude {} mm", num(amplitude_mm))
 }
 
-/// The CSV of the sweep.
-pub fn csv(points: &[DynStiffPoint]) -> Result<Vec<u8>, HemoptError> {
+/// The header of the sweep's CSV (what `hemopt fit` reads back).
+pub const CSV_HEADER: [&str; 6] = [
+    "frequency_hz",
+    "stiffness_n_per_m",
+    "loss_angle_deg",
+    "storage_n_per_m",
+    "loss_n_per_m",
+    "amplitude_mm",
+];
+
+/// The CSV of a sweep at `amplitude_mm`.
+pub fn csv(amplitude_mm: f64, points: &[DynStiffPoint]) -> Result<Vec<u8>, HemoptError> {
     let rows: Vec<Vec<f64>> = points
         .iter()
         .map(|p| {
@@ -22,19 +32,11 @@ pub fn csv(points: &[DynStiffPoint]) -> Result<Vec<u8>, HemoptError> {
                 p.loss_angle_deg,
                 p.storage_n_per_m,
                 p.loss_n_per_m,
+                amplitude_mm,
             ]
         })
         .collect();
-    csv_bytes(
-        &[
-            "frequency_hz",
-            "stiffness_n_per_m",
-            "loss_angle_deg",
-            "storage_n_per_m",
-            "loss_n_per_m",
-        ],
-        &rows,
-    )
+    csv_bytes(&CSV_HEADER, &rows)
 }
 
 /// The SVG of the sweep.
@@ -51,6 +53,7 @@ pub fn svg(amplitude_mm: f64, points: &[DynStiffPoint]) -> Result<Vec<u8>, Hemop
                     .iter()
                     .map(|p| (p.frequency_hz, p.stiffness_n_per_m / 1e3))
                     .collect(),
+                marks: false,
             }],
         },
         Panel {
@@ -64,6 +67,7 @@ pub fn svg(amplitude_mm: f64, points: &[DynStiffPoint]) -> Result<Vec<u8>, Hemop
                     .iter()
                     .map(|p| (p.frequency_hz, p.loss_angle_deg))
                     .collect(),
+                marks: false,
             }],
         },
     ];

@@ -65,6 +65,7 @@ pub fn files(curves: &[StudyCurve], ranking: &[Influence]) -> Result<FileSet, He
             .map(|c| Series {
                 name: format!("{p} x{}", c.factor),
                 points: c.points.iter().map(|q| (q.rpm, q.peak)).collect(),
+                marks: false,
             })
             .collect();
         if series.is_empty() {

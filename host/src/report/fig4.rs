@@ -47,6 +47,7 @@ pub fn files(f: &Fig4) -> Result<FileSet, HemoptError> {
                     .zip(if use_peak { &c.peak } else { &c.rms })
                     .map(|(a, b)| (*a, *b))
                     .collect(),
+                marks: false,
             })
             .collect()
     };

@@ -8,6 +8,8 @@
 //! - [`markdown`]: `report.md`, the reproduction against the paper;
 //! - [`dynstiff`]: the dynamic-stiffness sweep (SVG, CSV);
 //! - [`design`]: a design as text, each variable with its value and bounds;
+//! - [`fit`]: the mount fitted to measured dynamic stiffness (`[hem]` TOML,
+//!   Markdown, CSV, SVG, JSON);
 //! - [`csv`]: CSV documents of numbers;
 //! - [`reproduction_files`]: every document of `hemopt reproduce` as one set.
 
@@ -16,6 +18,7 @@ pub mod design;
 pub mod dynstiff;
 pub mod fig3;
 pub mod fig4;
+pub mod fit;
 pub mod markdown;
 pub mod table1;
 

@@ -1,0 +1,152 @@
+//! `hemopt fit`: the mount's parameters fitted to measured dynamic stiffness,
+//! published into one folder as a set with its `manifest.json`: `fit.toml`
+//! for `--config`, `fit.md`, `fit.csv`, `fit.svg`.
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+use clap::{ArgAction, Args};
+
+use super::{args, work, Ctx};
+use crate::error::HemoptError;
+use crate::fit::{self, data, FitSettings, RIG_PARAMETERS};
+use crate::output::stdout::{emit, emit_json};
+use crate::output::Stage;
+
+/// `hemopt fit`.
+#[derive(Debug, Args)]
+pub struct FitArgs {
+    /// CSV of measured dynamic stiffness (give it once per file): columns
+    /// frequency_hz, amplitude_mm, stiffness_n_per_m, loss_angle_deg (other
+    /// units: docs/fit.md); FILE.csv@A for a file at one amplitude A (mm)
+    /// without an amplitude column.
+    #[arg(
+        long,
+        value_name = "FILE.csv",
+        required = true,
+        action = ArgAction::Append,
+        allow_hyphen_values = true
+    )]
+    pub data: Vec<String>,
+    /// The [hem] parameters to fit, comma-separated (default
+    /// k_r,c_r,c_1,c_2,i_i,r_i,i_d,r_d; the end-stop constants r_0, x_0, q_0,
+    /// p_0, x_1 may be added).
+    #[arg(long, value_name = "LIST", allow_hyphen_values = true)]
+    pub params: Option<String>,
+    /// Starts of the solver: the configuration's values, then seeded draws.
+    #[arg(long, default_value_t = 4, allow_hyphen_values = true, value_parser = args::whole)]
+    pub starts: u64,
+    /// Seed of the starts after the first.
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = args::whole)]
+    pub seed: u64,
+    /// Output directory.
+    #[arg(long, default_value = "hemopt-out/fit", allow_hyphen_values = true)]
+    pub out: PathBuf,
+}
+
+/// The most starts `--starts` takes.
+pub const MAX_STARTS: u64 = 100;
+
+/// Run `hemopt fit`.
+pub fn run(ctx: &Ctx, a: &FitArgs) -> Result<(), HemoptError> {
+    let names = match &a.params {
+        Some(list) => fit::parameter_names("--params", list)?,
+        None => RIG_PARAMETERS.to_vec(),
+    };
+    let starts = args::count_in("--starts", a.starts, 1, MAX_STARTS)? as usize;
+    let sources = a
+        .data
+        .iter()
+        .map(|t| data::Source::parse(t))
+        .collect::<Result<Vec<_>, _>>()?;
+    let measured = data::read(&sources)?;
+    if 2 * measured.len() <= names.len() {
+        return Err(args::input(
+            data::OPTION,
+            format!(
+                "{} measured points give {} residuals for {} parameters: give more points than half the parameters, or fewer --params",
+                measured.len(),
+                2 * measured.len(),
+                names.len()
+            ),
+        ));
+    }
+    // The mount of the configuration is the first start: it must be valid.
+    ctx.cfg.hem.params()?;
+    let base = ctx.cfg.hem.raw();
+    fit::check_start("--params", &base, &names)?;
+    let mut settings = FitSettings::new(names);
+    settings.starts = starts;
+    settings.seed = a.seed;
+    settings.progress = ctx.progress();
+    ctx.admit(&work::fit(
+        measured.len(),
+        settings.names.len(),
+        starts,
+        settings.max_iterations,
+        &settings.dynstiff,
+    ))?;
+    let command = command_line(a, &settings);
+    let mut stage = Stage::folder("--out", &a.out, &command, &crate::report::fit::names())?;
+    let t0 = std::time::Instant::now();
+    let outcome = fit::fit(&base, &measured, &settings)?;
+    let seconds = t0.elapsed().as_secs_f64();
+    let run = crate::report::fit::FitRun {
+        files: &a.data,
+        command: &command,
+    };
+    for (name, bytes) in crate::report::fit::files(&outcome, &base, &run)? {
+        stage.write(&name, &bytes)?;
+    }
+    stage.publish()?;
+    let out = a.out.display().to_string();
+    if ctx.json {
+        return emit_json(&crate::report::fit::json(&outcome, &out, seconds));
+    }
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "fitted {} parameters to {} points in {:.0} s: residual RMS {:.3e} (|K| {:.2} %, loss angle {:.3} deg)",
+        outcome.parameters.len(),
+        outcome.points.len(),
+        seconds,
+        outcome.residual_rms,
+        outcome.stiffness_rms_percent,
+        outcome.loss_angle_rms_deg
+    );
+    for p in &outcome.parameters {
+        let err = match (p.std_error, p.relative_std_error) {
+            (Some(se), Some(r)) => format!("± {se:.2e} {} ({:.2e} %)", p.unit, 100.0 * r),
+            _ => "(not determined by the data)".into(),
+        };
+        let _ = writeln!(
+            s,
+            "  {:<8} = {:>11.4e} {:<10} {err}",
+            p.name, p.value, p.unit
+        );
+    }
+    for w in &outcome.warnings {
+        let _ = writeln!(s, "warning: {w}");
+    }
+    let _ = writeln!(
+        s,
+        "wrote fit.toml (give it to --config), fit.md, fit.csv and fit.svg to {out}"
+    );
+    emit(&s)
+}
+
+/// The command line as the manifest and the documents give it.
+fn command_line(a: &FitArgs, settings: &FitSettings) -> String {
+    let mut c = String::from("hemopt fit");
+    for d in &a.data {
+        let _ = write!(c, " --data {d}");
+    }
+    let _ = write!(
+        c,
+        " --params {} --starts {} --seed {}",
+        settings.names.join(","),
+        settings.starts,
+        settings.seed
+    );
+    c
+}
