@@ -9,6 +9,8 @@
 //! - [`dynstiff`]: the dynamic-stiffness sweep (SVG, CSV);
 //! - [`design`]: a design as text, each variable with its value and bounds;
 //! - [`campbell`]: the Campbell diagram of the damped modes (SVG);
+//! - [`fit`]: the mount fitted to measured dynamic stiffness (`[hem]` TOML,
+//!   Markdown, CSV, SVG, JSON);
 //! - [`csv`]: CSV documents of numbers;
 //! - [`reproduction_files`]: every document of `hemopt reproduce` as one set.
 
@@ -18,6 +20,7 @@ pub mod design;
 pub mod dynstiff;
 pub mod fig3;
 pub mod fig4;
+pub mod fit;
 pub mod markdown;
 pub mod table1;
 
