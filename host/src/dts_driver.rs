@@ -10,13 +10,12 @@
 //! threads.
 //!
 //! Non-finite values and evaluation errors ([`minimize_fallible`]) count as the
-//! worst value and never reach the caller as errors.
-
-use std::io::IsTerminal;
+//! worst value and never reach the caller as errors. Each evaluation can be told
+//! to an observer ([`minimize_observed`]): how callers count successes or show
+//! progress.
 
 use hemopt_core::dts::{Dts, DtsConfig, Next, Point, Termination};
 use hemopt_core::ParamError;
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use rayon::prelude::*;
 
@@ -40,17 +39,14 @@ pub struct DriverOptions {
     /// Evaluate each batch of independent points in parallel (rayon's current
     /// pool).
     pub parallel: bool,
-    /// Show a progress spinner on stderr (only when stderr is a terminal).
-    pub progress: bool,
 }
 
 impl DriverOptions {
-    /// Core defaults for `n` variables, parallel, no progress display.
+    /// Core defaults for `n` variables, parallel.
     pub fn for_dimension(n: usize) -> Self {
         DriverOptions {
             config: DtsConfig::for_dimension(n),
             parallel: true,
-            progress: false,
         }
     }
 }
@@ -97,13 +93,30 @@ pub fn minimize_fallible<F, E, const N: usize>(
 where
     F: Fn(&[f64; N]) -> Result<f64, E> + Sync,
 {
+    minimize_fallible_observed(f, lower, upper, options, seed, |_, _, _| {})
+}
+
+/// [`minimize_fallible`] with an observer as [`minimize_observed`]'s (an `Err`
+/// reaches it as +∞).
+pub fn minimize_fallible_observed<F, E, O, const N: usize>(
+    f: F,
+    lower: [f64; N],
+    upper: [f64; N],
+    options: &DriverOptions,
+    seed: u64,
+    observer: O,
+) -> Result<DtsOutcome<N>, ParamError>
+where
+    F: Fn(&[f64; N]) -> Result<f64, E> + Sync,
+    O: FnMut(u64, &[f64; N], f64),
+{
     minimize_observed(
         |x| f(x).unwrap_or(f64::INFINITY),
         lower,
         upper,
         options,
         seed,
-        |_, _, _| {},
+        observer,
     )
 }
 
@@ -123,7 +136,6 @@ where
     O: FnMut(u64, &[f64; N], f64),
 {
     let mut dts = HostDts::<N>::with_seed(lower, upper, options.config, seed)?;
-    let bar = progress_bar(options.progress);
     let mut points: Vec<[f64; N]> = Vec::with_capacity(N + 2);
     let mut values: Vec<f64> = Vec::with_capacity(N + 2);
     let mut index = 0u64;
@@ -150,15 +162,7 @@ where
         }
         // One value per point, in ask order.
         batch.tell_all(values.iter().copied());
-        if let Some(b) = &bar {
-            let best = dts.best().map_or(f64::NAN, |p| p.f);
-            b.set_message(format!("{:?}, best {best:.6e}", dts.stage()));
-            b.set_position(dts.evaluations());
-        }
     };
-    if let Some(b) = bar {
-        b.finish_and_clear();
-    }
     let best = dts.best().unwrap_or(Point {
         x: lower,
         f: f64::MAX,
@@ -170,15 +174,4 @@ where
         termination,
         non_finite,
     })
-}
-
-fn progress_bar(wanted: bool) -> Option<ProgressBar> {
-    if !wanted || !std::io::stderr().is_terminal() {
-        return None;
-    }
-    let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr());
-    if let Ok(style) = ProgressStyle::with_template("{spinner} DTS {pos} evaluations, {msg}") {
-        bar.set_style(style);
-    }
-    Some(bar)
 }

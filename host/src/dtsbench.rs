@@ -35,6 +35,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::dts_driver::{minimize_observed, DriverOptions};
+use crate::progress::Bar;
 
 /// What went wrong in a benchmark request.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -116,7 +117,21 @@ pub fn run(
     seed: u64,
     budget: Option<u64>,
 ) -> Result<BenchReport, BenchError> {
-    run_method(Method::Dts, function, runs, seed, budget)
+    run_with_progress(function, runs, seed, budget, &Bar::hidden())
+}
+
+/// [`run`], ticking `bar` once per run done.
+pub fn run_with_progress(
+    function: &str,
+    runs: usize,
+    seed: u64,
+    budget: Option<u64>,
+    bar: &Bar,
+) -> Result<BenchReport, BenchError> {
+    let tf = lookup(function)?;
+    check_args(runs, budget)?;
+    let results = dts_runs(tf, runs, seed, budget, &|_| {}, bar)?;
+    Ok(report(Method::Dts, tf, runs, seed, budget, &results))
 }
 
 /// `method` on `function` under the `dts-bench` protocol. For the baselines,
@@ -132,12 +147,12 @@ pub fn run_method(
     let tf = lookup(function)?;
     check_args(runs, budget)?;
     let results = match method {
-        Method::Dts => dts_runs(tf, runs, seed, budget, &|_| {})?,
+        Method::Dts => dts_runs(tf, runs, seed, budget, &|_| {}, &Bar::hidden())?,
         Method::MultistartNelderMead | Method::RandomSearch => {
             let b = match budget {
                 Some(b) => b,
                 None => {
-                    let d = dts_runs(tf, runs, seed, None, &|_| {})?;
+                    let d = dts_runs(tf, runs, seed, None, &|_| {}, &Bar::hidden())?;
                     let total: u64 = d.iter().map(|r| r.total).sum();
                     total.div_ceil(runs as u64).max(1)
                 }
@@ -158,7 +173,7 @@ pub fn run_dts_with(
 ) -> Result<BenchReport, BenchError> {
     let tf = lookup(function)?;
     check_args(runs, budget)?;
-    let results = dts_runs(tf, runs, seed, budget, tweak)?;
+    let results = dts_runs(tf, runs, seed, budget, tweak, &Bar::hidden())?;
     Ok(report(Method::Dts, tf, runs, seed, budget, &results))
 }
 
@@ -236,14 +251,15 @@ fn dts_runs(
     seed: u64,
     budget: Option<u64>,
     tweak: Tweak<'_>,
+    bar: &Bar,
 ) -> Result<Vec<RunResult>, BenchError> {
     match tf.dimension {
-        2 => dts_runs_n::<2>(tf, runs, seed, budget, tweak),
-        3 => dts_runs_n::<3>(tf, runs, seed, budget, tweak),
-        4 => dts_runs_n::<4>(tf, runs, seed, budget, tweak),
-        5 => dts_runs_n::<5>(tf, runs, seed, budget, tweak),
-        6 => dts_runs_n::<6>(tf, runs, seed, budget, tweak),
-        10 => dts_runs_n::<10>(tf, runs, seed, budget, tweak),
+        2 => dts_runs_n::<2>(tf, runs, seed, budget, tweak, bar),
+        3 => dts_runs_n::<3>(tf, runs, seed, budget, tweak, bar),
+        4 => dts_runs_n::<4>(tf, runs, seed, budget, tweak, bar),
+        5 => dts_runs_n::<5>(tf, runs, seed, budget, tweak, bar),
+        6 => dts_runs_n::<6>(tf, runs, seed, budget, tweak, bar),
+        10 => dts_runs_n::<10>(tf, runs, seed, budget, tweak, bar),
         n => Err(BenchError::Param(ParamError {
             field: "dts.dimension",
             value: n as f64,
@@ -260,6 +276,7 @@ fn dts_runs_n<const N: usize>(
     seed: u64,
     budget: Option<u64>,
     tweak: Tweak<'_>,
+    bar: &Bar,
 ) -> Result<Vec<RunResult>, BenchError> {
     let mut lower = [0.0; N];
     let mut upper = [0.0; N];
@@ -294,6 +311,7 @@ fn dts_runs_n<const N: usize>(
                 },
             )
             .map_err(BenchError::Param)?;
+            bar.inc();
             Ok(RunResult {
                 best: out.best.f,
                 first_success: first,

@@ -15,6 +15,8 @@ use hemopt_core::ode::{Integrator, Rosenbrock, RosenbrockMethod, Tolerances};
 use hemopt_core::OdeError;
 use serde::Serialize;
 
+use crate::progress::Bar;
+
 /// Settings of a dynamic-stiffness measurement.
 #[derive(Debug, Clone, Copy)]
 pub struct DynStiffSettings {
@@ -160,9 +162,21 @@ pub fn sweep(
     frequencies: &[f64],
     settings: &DynStiffSettings,
 ) -> Result<Vec<DynStiffPoint>, OdeError> {
+    sweep_with_progress(hem, amplitude_m, frequencies, settings, &Bar::hidden())
+}
+
+/// [`sweep`], ticking `bar` once per frequency done.
+pub fn sweep_with_progress(
+    hem: &HemParams<f64>,
+    amplitude_m: f64,
+    frequencies: &[f64],
+    settings: &DynStiffSettings,
+    bar: &Bar,
+) -> Result<Vec<DynStiffPoint>, OdeError> {
     use rayon::prelude::*;
     frequencies
         .par_iter()
         .map(|&f| measure(hem, amplitude_m, f, settings))
+        .inspect(|_| bar.inc())
         .collect()
 }

@@ -12,6 +12,8 @@
 //! - [`error`]: the host's error type, exit statuses and messages in the user's terms;
 //! - [`output`]: output files staged, locked and published whole; stdout that a
 //!   closed pipe cannot break;
+//! - [`progress`]: progress bars on a terminal's standard error, one labelled
+//!   line per concurrent job (handed down by the command line);
 //! - [`config`]: the TOML configuration over the built-in defaults, validated;
 //! - [`models`]: the model registry — configuration × model × design → a model with
 //!   its integrator; objectives, the cached baseline, streamed time series;
@@ -42,6 +44,7 @@ pub mod models;
 pub mod modes;
 pub mod output;
 pub mod plot;
+pub mod progress;
 pub mod report;
 pub mod reproduce;
 pub mod study;

@@ -10,6 +10,7 @@ use serde::Serialize;
 use crate::config::{Config, Method};
 use crate::error::{design_context, integrator_hint, HemoptError, SpeedAt};
 use crate::models::{self, ModelKind};
+use crate::progress::{Bar, Progress};
 use crate::study::{self, Influence, StudyCurve, StudySettings};
 
 /// One row of Table I.
@@ -55,14 +56,14 @@ pub struct Table1 {
 }
 
 /// Settings of one reproduction.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct ReproduceOptions {
     /// Coarser settings for a first look.
     pub quick: bool,
     /// Seed of the optimizations.
     pub seed: u64,
-    /// Progress display on a terminal.
-    pub progress: bool,
+    /// Where the stage notes and the bars go.
+    pub progress: Progress,
 }
 
 /// Everything `reproduce` computed.
@@ -99,10 +100,8 @@ pub struct Fig4 {
     pub curves: Vec<study::RunUpCurve>,
 }
 
-fn stage(progress: bool, text: &str) {
-    if progress {
-        crate::output::stdout::note(&format!("reproduce: {text}"));
-    }
+fn stage(progress: &Progress, text: &str) {
+    progress.note(&format!("reproduce: {text}"));
 }
 
 /// What to change when an integration fails, in the configuration's words.
@@ -146,7 +145,7 @@ pub fn study_settings(cfg: &Config) -> StudySettings {
             .iter()
             .map(|s| s.to_string())
             .collect(),
-        progress: false,
+        progress: Progress::hidden(),
     }
 }
 
@@ -160,33 +159,43 @@ pub fn table1(
     let space = cfg.design_space()?;
     let t0 = std::time::Instant::now();
     stage(
-        opts.progress,
+        &opts.progress,
         &format!("optimizing models No. 1, 2, 3 (budget {budget} each)"),
     );
-    let reports: Vec<study::OptimizeReport> =
-        [ModelKind::Full, ModelKind::Powertrain, ModelKind::Single]
-            .into_par_iter()
-            .map(|k| {
-                study::optimize(cfg, k, budget, opts.seed, opts.progress).map_err(|e| {
-                    e.in_run(
-                        format!(
-                            "optimizing model No. {} (baseline design {})",
-                            k.number(),
-                            design_context(&space, &space.baseline().ratios())
-                        ),
-                        run_up_at(cfg),
-                        hint(cfg),
-                    )
-                })
+    let kinds = [ModelKind::Full, ModelKind::Powertrain, ModelKind::Single];
+    // One line each, in model order, made before any of them starts.
+    let bars: Vec<Bar> = kinds
+        .iter()
+        .map(|k| {
+            opts.progress
+                .optimization(k.number(), budget, k.objective_unit())
+        })
+        .collect();
+    let reports: Vec<study::OptimizeReport> = kinds
+        .into_par_iter()
+        .zip(&bars)
+        .map(|(k, bar)| {
+            study::optimize(cfg, k, budget, opts.seed, bar).map_err(|e| {
+                e.in_run(
+                    format!(
+                        "optimizing model No. {} (baseline design {})",
+                        k.number(),
+                        design_context(&space, &space.baseline().ratios())
+                    ),
+                    run_up_at(cfg),
+                    hint(cfg),
+                )
             })
-            .collect::<Result<_, _>>()?;
+        })
+        .collect::<Result<_, _>>()?;
+    drop(bars);
     for r in &reports {
         crate::error::check_baseline(r.model, r.baseline_objective)?;
     }
     times[1] = t0.elapsed().as_secs_f64();
     let t1 = std::time::Instant::now();
     stage(
-        opts.progress,
+        &opts.progress,
         "putting the designs of models No. 2 and 3 into model No. 1",
     );
     let base1 = reports[0].baseline_objective;
@@ -205,6 +214,11 @@ pub fn table1(
             designs.push((r.model, format!("L{}", k + 1), l.clone()));
         }
     }
+    let bar = opts.progress.count(
+        "designs in model No. 1",
+        designs.len() as u64,
+        "evaluations",
+    );
     let reference: Vec<f64> = designs
         .par_iter()
         .map(|(m, _, d)| {
@@ -225,7 +239,9 @@ pub fn table1(
                 Ok(e.objective)
             }
         })
+        .inspect(|_| bar.inc())
         .collect::<Result<_, HemoptError>>()?;
+    drop(bar);
     times[2] = t1.elapsed().as_secs_f64();
     let rows: Vec<TableRow> = designs
         .iter()
@@ -271,8 +287,9 @@ pub fn table1(
 }
 
 /// Fig. 4: the driver-seat acceleration of model No. 1 versus engine speed for the
-/// original design and the global optimum of each model.
-pub fn fig4(cfg: &Config, t: &Table1) -> Result<Fig4, HemoptError> {
+/// original design and the global optimum of each model; `progress` shows the
+/// run-ups done.
+pub fn fig4(cfg: &Config, t: &Table1, progress: &Progress) -> Result<Fig4, HemoptError> {
     let space = cfg.design_space()?;
     let mut designs: Vec<(String, Vec<f64>)> = vec![("original".into(), space.baseline().ratios())];
     for m in 1..=3u8 {
@@ -281,6 +298,7 @@ pub fn fig4(cfg: &Config, t: &Table1) -> Result<Fig4, HemoptError> {
         }
     }
     let bin = cfg.reproduce.fig4_bin_rpm;
+    let bar = progress.count("Fig. 4", designs.len() as u64, "run-ups of model No. 1");
     let curves: Vec<study::RunUpCurve> = designs
         .par_iter()
         .map(|(_, x)| {
@@ -293,7 +311,9 @@ pub fn fig4(cfg: &Config, t: &Table1) -> Result<Fig4, HemoptError> {
                 )
             })
         })
+        .inspect(|_| bar.inc())
         .collect::<Result<_, HemoptError>>()?;
+    drop(bar);
     Ok(Fig4 { designs, curves })
 }
 
@@ -303,9 +323,9 @@ pub fn reproduce(cfg: &Config, opts: &ReproduceOptions) -> Result<Reproduction, 
     let cfg = if opts.quick { cfg.quick() } else { cfg.clone() };
     let start = std::time::Instant::now();
     let mut times = [0.0; 4];
-    stage(opts.progress, "parameter study (Fig. 3)");
+    stage(&opts.progress, "parameter study (Fig. 3)");
     let mut settings = study_settings(&cfg);
-    settings.progress = opts.progress;
+    settings.progress = opts.progress.clone();
     let outcome = study::parameter_study(&cfg, &settings).map_err(|e| {
         e.in_run(
             "parameter study of Fig. 3 (model No. 1 at constant speeds)".into(),
@@ -315,9 +335,9 @@ pub fn reproduce(cfg: &Config, opts: &ReproduceOptions) -> Result<Reproduction, 
     })?;
     times[0] = start.elapsed().as_secs_f64();
     let table = table1(&cfg, opts, &mut times)?;
-    stage(opts.progress, "Fig. 4");
+    stage(&opts.progress, "Fig. 4");
     let t3 = std::time::Instant::now();
-    let fig4 = fig4(&cfg, &table)?;
+    let fig4 = fig4(&cfg, &table, &opts.progress)?;
     times[3] = t3.elapsed().as_secs_f64();
     Ok(Reproduction {
         table1: table,

@@ -10,9 +10,10 @@ use serde::Serialize;
 
 use crate::config::design::MAX_VARIABLES;
 use crate::config::{Config, DesignSpace};
-use crate::dts_driver::{minimize_fallible, DriverOptions};
+use crate::dts_driver::{minimize_fallible_observed, DriverOptions};
 use crate::error::HemoptError;
 use crate::models::{self, ModelKind, ModelVisitor};
+use crate::progress::{Bar, Progress};
 
 /// A design with its objective and improvement over the baseline.
 #[derive(Debug, Clone, Serialize, PartialEq)]
@@ -49,20 +50,21 @@ pub struct OptimizeReport {
     pub d_min: f64,
 }
 
-/// Run DTS on model `kind` with `budget` evaluations.
+/// Run DTS on model `kind` with `budget` evaluations, telling them to `bar`
+/// (made by [`Progress::optimization`]).
 pub fn optimize(
     cfg: &Config,
     kind: ModelKind,
     budget: u64,
     seed: u64,
-    progress: bool,
+    bar: &Bar,
 ) -> Result<OptimizeReport, HemoptError> {
     let space = cfg.design_space()?;
     // DTS works on arrays of a fixed length: one search per number of variables.
     macro_rules! by_dimension {
         ($($n:literal)*) => {
             match space.len() {
-                $($n => optimize_in::<$n>(cfg, &space, kind, budget, seed, progress),)*
+                $($n => optimize_in::<$n>(cfg, &space, kind, budget, seed, bar),)*
                 n => Err(HemoptError::Input {
                     field: "design.variables".into(),
                     message: format!("{n} variables: allowed 1 to {MAX_VARIABLES}"),
@@ -80,12 +82,12 @@ fn optimize_in<const N: usize>(
     kind: ModelKind,
     budget: u64,
     seed: u64,
-    progress: bool,
+    bar: &Bar,
 ) -> Result<OptimizeReport, HemoptError> {
     let base = models::evaluate(cfg, kind, &space.baseline())?.objective;
+    bar.baseline(base);
     let mut opts = DriverOptions::for_dimension(N);
     opts.config.budget = budget;
-    opts.progress = progress;
     let d_min = opts.config.d_min;
     let f = |x: &[f64; N]| -> Result<f64, HemoptError> {
         let d = space.point("design", x)?;
@@ -94,7 +96,9 @@ fn optimize_in<const N: usize>(
     let (lo, hi) = (space.lower(), space.upper());
     let lower: [f64; N] = std::array::from_fn(|i| lo.get(i).copied().unwrap_or(f64::NAN));
     let upper: [f64; N] = std::array::from_fn(|i| hi.get(i).copied().unwrap_or(f64::NAN));
-    let out = minimize_fallible(f, lower, upper, &opts, seed)?;
+    let out = minimize_fallible_observed(f, lower, upper, &opts, seed, |done, _, j| {
+        bar.evaluated(done, j)
+    })?;
     let result = |x: [f64; N], j: f64| DesignResult {
         ratios: x.to_vec(),
         objective: j,
@@ -293,27 +297,8 @@ pub struct StudySettings {
     pub steady: SteadySettings,
     /// Parameters studied.
     pub parameters: Vec<String>,
-    /// Show a progress bar on a terminal (standard error).
-    pub progress: bool,
-}
-
-/// A bar over `n` steady-state runs on standard error, when wanted and on a
-/// terminal (`indicatif` ignores a standard error that cannot be written).
-fn study_bar(wanted: bool, n: usize) -> Option<indicatif::ProgressBar> {
-    use std::io::IsTerminal;
-    if !wanted || !std::io::stderr().is_terminal() {
-        return None;
-    }
-    let bar = indicatif::ProgressBar::with_draw_target(
-        Some(n as u64),
-        indicatif::ProgressDrawTarget::stderr(),
-    );
-    if let Ok(style) = indicatif::ProgressStyle::with_template(
-        "{spinner} parameter study {pos}/{len} steady-state runs, {elapsed} (about {eta} left)",
-    ) {
-        bar.set_style(style);
-    }
-    Some(bar)
+    /// Where its bar goes (steady-state runs done of their total).
+    pub progress: Progress,
 }
 
 /// A parameter variation the mount cannot take (e.g. a bell plate larger than the
@@ -367,12 +352,12 @@ pub fn parameter_study(cfg: &Config, s: &StudySettings) -> Result<StudyOutcome, 
         .flat_map(|v| s.rpms.iter().map(move |&r| (v, r)))
         .collect();
     let design = DesignRatios::baseline();
-    let bar = study_bar(s.progress, s.rpms.len() + jobs.len());
-    let tick = || {
-        if let Some(b) = &bar {
-            b.inc(1);
-        }
-    };
+    let bar = s.progress.count(
+        "parameter study",
+        (s.rpms.len() + jobs.len()) as u64,
+        "steady-state runs",
+    );
+    let tick = || bar.inc();
     let base: Vec<SteadyPeak> = s
         .rpms
         .par_iter()
@@ -384,9 +369,7 @@ pub fn parameter_study(cfg: &Config, s: &StudySettings) -> Result<StudyOutcome, 
         .map(|&(v, r)| steady_peak(&variants[v].2, ModelKind::Full, &design, r, s.steady))
         .inspect(|_| tick())
         .collect::<Result<_, _>>()?;
-    if let Some(b) = bar {
-        b.finish_and_clear();
-    }
+    drop(bar);
     let mut curves = Vec::new();
     let mut ranking = Vec::new();
     let n = s.rpms.len();

@@ -133,7 +133,10 @@ fn simulate_writes_a_time_series_of_model_3() {
     let text = std::fs::read_to_string(&csv).unwrap();
     let mut lines = text.lines();
     let header = lines.next().unwrap();
-    assert!(header.starts_with("t_s,rpm,excitation_n,transmitted_force_n"));
+    assert_eq!(
+        header,
+        "t_s,engine_speed_rpm,excitation_n,transmitted_force_n,x_e_m,v_e_m_s,p_b_pa,p_1_pa,p_2_pa,q_b_m3_s,q_i_m3_s,q_d_m3_s,x_d_m"
+    );
     assert_eq!(lines.count(), 401);
 }
 
@@ -170,7 +173,7 @@ fn simulate_writes_seat_acceleration_mount_forces_and_speed_for_the_vehicle_mode
         let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
         for col in [
             "t_s",
-            "rpm",
+            "engine_speed_rpm",
             signal,
             "mount1_vertical_force_n",
             "mount3_vertical_force_n",

@@ -116,4 +116,57 @@ fn quick_reproduction_writes_the_contract_files_with_a_consistent_table_1() {
     }
     assert!(report.contains("## Table I") && report.contains("Comparison with the paper"));
     assert!(report.contains("71.09"));
+    // The CSVs behind the figures and the table agree with table1.json and
+    // name their columns by quantity and unit (docs/outputs.md).
+    let csv = |name: &str| -> (Vec<String>, Vec<Vec<String>>) {
+        let text = std::fs::read_to_string(dir.path().join(name)).unwrap();
+        let mut lines = text.lines();
+        let header = lines.next().unwrap().split(',').map(String::from).collect();
+        let rows = lines
+            .map(|l| l.split(',').map(String::from).collect())
+            .collect();
+        (header, rows)
+    };
+    let (h, table_rows) = csv("table1.csv");
+    assert_eq!(
+        h[2..7],
+        [
+            "k_r_ratio",
+            "c_1_ratio",
+            "i_i_ratio",
+            "r_i_ratio",
+            "c_b_ratio"
+        ]
+    );
+    assert_eq!(table_rows.len(), rows.len());
+    for (c, j) in table_rows.iter().zip(rows) {
+        let x: Vec<f64> = c[2..7].iter().map(|v| v.parse().unwrap()).collect();
+        // serde_json reads the last digit of a float approximately.
+        for (a, b) in x.iter().zip(ratios(j)) {
+            assert!((a - b).abs() <= 1e-12 * b.abs(), "{x:?} vs {j}");
+        }
+    }
+    let (h, fig3_rows) = csv("fig3.csv");
+    assert_eq!(
+        h[..4],
+        [
+            "parameter",
+            "factor",
+            "engine_speed_rpm",
+            "peak_seat_accel_m_s2"
+        ]
+    );
+    let keys: std::collections::BTreeSet<&str> = fig3_rows.iter().map(|r| r[0].as_str()).collect();
+    assert_eq!(
+        keys.into_iter().collect::<Vec<_>>(),
+        ["a_b", "c_1", "c_2", "c_b", "c_r", "i_b", "i_d", "i_i", "k_r", "r_b", "r_d", "r_i"]
+    );
+    let (h, fig4_rows) = csv("fig4.csv");
+    assert_eq!(h[0], "engine_speed_rpm");
+    assert_eq!(h.len(), 1 + 2 * 4, "{h:?}");
+    assert!(
+        h[1..].iter().all(|c| c.ends_with("_seat_accel_m_s2")),
+        "{h:?}"
+    );
+    assert!(!fig4_rows.is_empty() && fig4_rows.iter().all(|r| r.len() == h.len()));
 }

@@ -39,8 +39,13 @@ pub fn run(ctx: &Ctx, a: &DtsBenchArgs) -> Result<(), HemoptError> {
         return Err(args::input("--function", e.to_string()));
     };
     ctx.admit(&work::dts_bench(runs, a.budget, tf.dimension))?;
-    let r = crate::dtsbench::run(&a.function, runs as usize, a.seed, a.budget)
-        .map_err(|e| args::input("--function", e.to_string()))?;
+    let bar = ctx
+        .progress()
+        .count(&format!("DTS on {}", a.function), runs, "runs");
+    let r = crate::dtsbench::run_with_progress(&a.function, runs as usize, a.seed, a.budget, &bar)
+        .map_err(|e| args::input("--function", e.to_string()));
+    drop(bar);
+    let r = r?;
     if ctx.json {
         let v = serde_json::to_value(&r).map_err(|e| HemoptError::Output {
             path: "standard output".into(),

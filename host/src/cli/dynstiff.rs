@@ -73,7 +73,12 @@ pub fn run(ctx: &Ctx, a: &DynstiffArgs) -> Result<(), HemoptError> {
     // Both files are checked and locked before the sweep, and published together.
     let mut stage = Stage::files("--out", &[&a.out, &csv_path])?;
     let freqs = crate::dynstiff::log_frequencies(fmin, fmax, points as usize);
-    let pts = crate::dynstiff::sweep(&hem, amp_mm * 1e-3, &freqs, &settings).map_err(|e| {
+    let bar = ctx
+        .progress()
+        .count("dynamic stiffness", points, "frequencies");
+    let swept = crate::dynstiff::sweep_with_progress(&hem, amp_mm * 1e-3, &freqs, &settings, &bar);
+    drop(bar);
+    let pts = swept.map_err(|e| {
         HemoptError::sim(e, &hemopt_core::hem::HEM_STATE_NAMES).in_run(
             format!(
                 "dynamic stiffness of the mount at {} mm, {}–{} Hz",

@@ -101,16 +101,16 @@ pub struct Ctx {
 }
 
 impl Ctx {
-    /// Whether to show progress: on a terminal, not under `--json`.
-    pub fn progress(&self) -> bool {
-        use std::io::IsTerminal;
-        !self.json && std::io::stderr().is_terminal()
+    /// The run's progress display: bars on a terminal's standard error, not
+    /// under `--json` ([`crate::progress::wanted`]).
+    pub fn progress(&self) -> crate::progress::Progress {
+        crate::progress::Progress::for_run(self.json)
     }
     /// Refuse `w` beyond the ceiling; say it on a terminal when it is long.
     pub fn admit(&self, w: &work::Work) -> Result<(), HemoptError> {
         self.limit.check(w)?;
         work::start_watchdog(w);
-        if self.progress() && w.cpu_seconds > 10.0 {
+        if crate::progress::wanted(self.json) && w.cpu_seconds > 10.0 {
             crate::output::stdout::note(&format!("estimated work: {}", w.describe()));
         }
         Ok(())

@@ -36,7 +36,10 @@ pub fn run(ctx: &Ctx, a: &OptimizeArgs) -> Result<(), HemoptError> {
     let seed = a.seed.unwrap_or(cfg.reproduce.seed);
     ctx.admit(&work::evaluations(cfg, kind, budget as f64 + 1.0))?;
     let space = cfg.design_space()?;
-    let r = crate::study::optimize(cfg, kind, budget, seed, ctx.progress()).map_err(|e| {
+    let bar = ctx
+        .progress()
+        .optimization(kind.number(), budget, kind.objective_unit());
+    let r = crate::study::optimize(cfg, kind, budget, seed, &bar).map_err(|e| {
         e.in_run(
             format!(
                 "optimizing model No. {} (baseline {})",
@@ -47,6 +50,7 @@ pub fn run(ctx: &Ctx, a: &OptimizeArgs) -> Result<(), HemoptError> {
             crate::reproduce::hint(cfg),
         )
     })?;
+    drop(bar);
     check_baseline(r.model, r.baseline_objective)?;
     let unit = kind.objective_unit();
     let vars = crate::design::describe(cfg, kind, &space, &r.global.ratios);
@@ -72,16 +76,19 @@ pub fn run(ctx: &Ctx, a: &OptimizeArgs) -> Result<(), HemoptError> {
         let _ = writeln!(s, "baseline objective {:.6e} {unit}", r.baseline_objective);
         let _ = writeln!(
             s,
-            "global optimum {:?}: objective {:.6e} {unit}, improvement {:.2} %",
-            r.global.ratios, r.global.objective, r.global.improvement_percent
+            "global optimum, ratios {}: objective {:.6e} {unit}, improvement {:.2} %",
+            crate::models::format_ratios(&r.global.ratios),
+            r.global.objective,
+            r.global.improvement_percent
         );
         s.push_str(&crate::report::design::text(&vars));
         for (k, l) in r.local_optima.iter().enumerate() {
             let _ = writeln!(
                 s,
-                "  optimum {}: {:?} improvement {:.2} %",
+                "  optimum {}: ratios {}: objective {:.6e} {unit}, improvement {:.2} %",
                 k + 1,
-                l.ratios,
+                crate::models::format_ratios(&l.ratios),
+                l.objective,
                 l.improvement_percent
             );
         }

@@ -67,13 +67,18 @@ pub fn run(ctx: &Ctx, a: &ReproduceArgs) -> Result<(), HemoptError> {
             a.out.display(),
             r.seconds
         );
+        let _ = writeln!(
+            s,
+            "  model point: ratios {}; improvement in its own model, in model No. 1",
+            r.table1.symbols.join(",")
+        );
         for row in &r.table1.rows {
             let _ = writeln!(
                 s,
-                "  model {} {:>2}: {:?} own {:.2} %, in model No. 1 {:.2} %",
+                "  model {} {:>2}: {}; {:.2} %, {:.2} %",
                 row.model,
                 row.point,
-                row.ratios,
+                crate::models::format_ratios(&row.ratios),
                 row.improvement_own_percent,
                 row.improvement_reference_percent
             );

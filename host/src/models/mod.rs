@@ -80,6 +80,13 @@ impl ModelKind {
     }
 }
 
+/// Design ratios as `--ratios` takes them: `0.5000,1.9708,0.5000,1.4177,0.7770`
+/// (four decimals; `--json` gives every digit).
+pub fn format_ratios(ratios: &[f64]) -> String {
+    let v: Vec<String> = ratios.iter().map(|r| format!("{r:.4}")).collect();
+    v.join(",")
+}
+
 /// An objective value with the work it took.
 #[derive(Debug, Clone, Copy, Serialize)]
 pub struct Evaluation {

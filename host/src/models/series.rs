@@ -17,13 +17,26 @@ use crate::vehicle::full::{FULL_STATES, FULL_STATE_NAMES};
 use crate::vehicle::powertrain::{POWERTRAIN_STATES, POWERTRAIN_STATE_NAMES};
 use crate::vehicle::VehicleSolve;
 
-/// Columns of a model No. 3 time series.
-const SINGLE_COLUMNS: [&str; 4] = ["t_s", "rpm", "excitation_n", "transmitted_force_n"];
+/// Columns of a model No. 3 time series (its states follow,
+/// [`SINGLE_STATE_COLUMNS`]).
+const SINGLE_COLUMNS: [&str; 4] = [
+    "t_s",
+    "engine_speed_rpm",
+    "excitation_n",
+    "transmitted_force_n",
+];
+
+/// The states of model No. 3 as columns: the state's name
+/// ([`SINGLE_STATE_NAMES`], in its order) and its unit. Pressures are gauge
+/// pressures about the static state.
+const SINGLE_STATE_COLUMNS: [&str; SINGLE_STATES] = [
+    "x_e_m", "v_e_m_s", "p_b_pa", "p_1_pa", "p_2_pa", "q_b_m3_s", "q_i_m3_s", "q_d_m3_s", "x_d_m",
+];
 
 /// Columns of a model No. 2 time series.
 const POWERTRAIN_COLUMNS: [&str; 7] = [
     "t_s",
-    "rpm",
+    "engine_speed_rpm",
     "ground_vertical_force_n",
     "mount1_vertical_force_n",
     "mount2_vertical_force_n",
@@ -34,7 +47,7 @@ const POWERTRAIN_COLUMNS: [&str; 7] = [
 /// Columns of a model No. 1 time series.
 const FULL_COLUMNS: [&str; 10] = [
     "t_s",
-    "rpm",
+    "engine_speed_rpm",
     "seat_acceleration_m_s2",
     "mount1_vertical_force_n",
     "mount2_vertical_force_n",
@@ -50,7 +63,7 @@ pub fn columns(kind: ModelKind) -> Vec<&'static str> {
     match kind {
         ModelKind::Single => {
             let mut h = SINGLE_COLUMNS.to_vec();
-            h.extend(SINGLE_STATE_NAMES);
+            h.extend(SINGLE_STATE_COLUMNS);
             h
         }
         ModelKind::Powertrain => POWERTRAIN_COLUMNS.to_vec(),
@@ -155,6 +168,31 @@ pub fn simulate<S: FnMut(&[f64]) -> Result<(), HemoptError>>(
                 ]
             };
             stream(&m, integ, window, &FULL_STATE_NAMES, row, sink)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn model_3_state_columns_are_its_state_names_with_a_unit_in_order() {
+        for (c, n) in SINGLE_STATE_COLUMNS.iter().zip(SINGLE_STATE_NAMES) {
+            let unit = c.strip_prefix(n).and_then(|u| u.strip_prefix('_'));
+            assert!(
+                matches!(unit, Some("m" | "m_s" | "pa" | "m3_s")),
+                "{c} is not {n}_<unit>"
+            );
+        }
+    }
+
+    #[test]
+    fn every_column_of_every_model_is_named_once() {
+        for kind in [ModelKind::Single, ModelKind::Powertrain, ModelKind::Full] {
+            let h = columns(kind);
+            let mut seen = std::collections::BTreeSet::new();
+            assert!(h.iter().all(|c| seen.insert(*c)), "{kind:?}: {h:?}");
         }
     }
 }

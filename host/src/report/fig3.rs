@@ -1,12 +1,12 @@
 //! Fig. 3, the parameter study: `fig3.csv` (every curve's points),
 //! `fig3-ranking.csv` (parameters by influence) and one `fig3-<parameter>.svg`
-//! per parameter studied.
-
-use std::fmt::Write as _;
+//! per parameter studied. The CSVs name each parameter by its key in the
+//! configuration's `[hem]` table (`k_r`, `c_1`, …); the SVGs by the paper's name.
 
 use crate::error::HemoptError;
+use crate::output::sink::field;
 use crate::plot::{render_svg, Panel, Series};
-use crate::report::csv::csv_bytes;
+use crate::report::csv::csv_records;
 use crate::report::FileSet;
 use crate::study::{self, Influence, StudyCurve};
 
@@ -24,40 +24,41 @@ pub fn names() -> Vec<String> {
 /// The files of Fig. 3 for `curves` and `ranking`.
 pub fn files(curves: &[StudyCurve], ranking: &[Influence]) -> Result<FileSet, HemoptError> {
     let mut out = FileSet::new();
-    let mut rows = Vec::new();
-    for c in curves {
-        let pidx = study::STUDY_PARAMETERS
-            .iter()
-            .position(|p| *p == c.parameter)
-            .unwrap_or(0) as f64;
-        for p in &c.points {
-            rows.push(vec![
-                pidx,
-                c.factor,
-                p.rpm,
-                p.peak,
-                p.revolutions as f64,
-                f64::from(u8::from(p.steady)),
-            ]);
-        }
-    }
-    let bytes = csv_bytes(
+    let rows = curves.iter().flat_map(|c| {
+        c.points.iter().map(|p| {
+            vec![
+                config_key(&c.parameter),
+                field(c.factor),
+                field(p.rpm),
+                field(p.peak),
+                p.revolutions.to_string(),
+                u8::from(p.steady).to_string(),
+            ]
+        })
+    });
+    let bytes = csv_records(
         &[
-            "parameter_index",
+            "parameter",
             "factor",
-            "rpm",
+            "engine_speed_rpm",
             "peak_seat_accel_m_s2",
             "revolutions",
             "steady",
         ],
-        &rows,
+        rows,
     )?;
     out.push(("fig3.csv".into(), bytes));
-    let mut rank = String::from("rank,parameter,influence\n");
-    for (k, r) in ranking.iter().enumerate() {
-        let _ = writeln!(rank, "{},{},{:.6}", k + 1, r.parameter, r.influence);
-    }
-    out.push(("fig3-ranking.csv".into(), rank.into_bytes()));
+    let rank = csv_records(
+        &["rank", "parameter", "influence_relative"],
+        ranking.iter().enumerate().map(|(k, r)| {
+            vec![
+                (k + 1).to_string(),
+                config_key(&r.parameter),
+                format!("{:.6}", r.influence),
+            ]
+        }),
+    )?;
+    out.push(("fig3-ranking.csv".into(), rank));
     for p in study::STUDY_PARAMETERS {
         let series: Vec<Series> = curves
             .iter()
@@ -80,4 +81,87 @@ pub fn files(curves: &[StudyCurve], ranking: &[Influence]) -> Result<FileSet, He
         out.push((format!("fig3-{p}.svg"), render_svg(&[panel])?.into_bytes()));
     }
     Ok(out)
+}
+
+/// A study parameter's key in the configuration's `[hem]` table
+/// ([`study::study_parameter_key`]: `K_r` → `k_r`); a name outside the table
+/// is kept as it is.
+pub fn config_key(parameter: &str) -> String {
+    study::study_parameter_key(parameter)
+        .unwrap_or(parameter)
+        .to_string()
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+
+    #[test]
+    fn every_study_parameter_is_named_by_a_key_of_the_hem_table() {
+        let toml: toml::Table = crate::config::Config::default().to_toml().parse().unwrap();
+        let hem = toml["hem"].as_table().unwrap();
+        for p in study::STUDY_PARAMETERS {
+            let k = config_key(p);
+            assert!(hem.contains_key(&k), "{p}: no key hem.{k}");
+        }
+    }
+
+    #[test]
+    fn the_csvs_name_each_parameter_by_its_key_and_each_column_by_its_unit() {
+        use crate::study::SteadyPeak;
+        let pt = |rpm: f64, peak: f64| SteadyPeak {
+            rpm,
+            peak,
+            revolutions: 40,
+            steady: true,
+        };
+        let curves = [
+            StudyCurve {
+                parameter: "K_r".into(),
+                factor: 0.5,
+                points: vec![pt(1000.0, 0.25)],
+            },
+            StudyCurve {
+                parameter: "C_1".into(),
+                factor: 2.0,
+                points: vec![pt(1500.0, 0.125)],
+            },
+        ];
+        let ranking = [Influence {
+            parameter: "C_1".into(),
+            influence: 0.5,
+        }];
+        let files = files(&curves, &ranking).unwrap();
+        let read = |name: &str| {
+            let (_, b) = files.iter().find(|(n, _)| n == name).unwrap();
+            let mut r = csv::Reader::from_reader(&b[..]);
+            let h: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
+            let rows: Vec<Vec<String>> = r
+                .records()
+                .map(|x| x.unwrap().iter().map(String::from).collect())
+                .collect();
+            (h, rows)
+        };
+        let (h, rows) = read("fig3.csv");
+        assert_eq!(
+            h,
+            [
+                "parameter",
+                "factor",
+                "engine_speed_rpm",
+                "peak_seat_accel_m_s2",
+                "revolutions",
+                "steady"
+            ]
+        );
+        assert_eq!(rows[0][0], "k_r");
+        assert_eq!(rows[1][0], "c_1");
+        assert_eq!(rows[1][2].parse::<f64>().unwrap(), 1500.0);
+        assert_eq!(rows[1][3].parse::<f64>().unwrap(), 0.125);
+        assert_eq!((&rows[1][4][..], &rows[1][5][..]), ("40", "1"));
+        let (h, rows) = read("fig3-ranking.csv");
+        assert_eq!(h, ["rank", "parameter", "influence_relative"]);
+        assert_eq!(rows, [["1", "c_1", "0.500000"]]);
+    }
 }

@@ -1,10 +1,12 @@
 //! Fig. 4: the driver-seat acceleration of model No. 1 during the run-up for the
 //! original design and each model's global optimum, per speed bin:
-//! `fig4.csv` and `fig4.svg` (peak and RMS panels).
+//! `fig4.csv` and `fig4.svg` (peak and RMS panels). The CSV has the bin centre
+//! `engine_speed_rpm`, then per design (`original`, `optimized_in_model_no_1`,
+//! …) its `<design>_peak_seat_accel_m_s2` and `<design>_rms_seat_accel_m_s2`.
 
 use crate::error::HemoptError;
 use crate::plot::{render_svg, Panel, Series};
-use crate::report::csv::csv_bytes;
+use crate::report::csv::{column_key, csv_bytes};
 use crate::report::FileSet;
 use crate::reproduce::Fig4;
 
@@ -15,10 +17,11 @@ pub fn names() -> Vec<String> {
 
 /// The files of Fig. 4.
 pub fn files(f: &Fig4) -> Result<FileSet, HemoptError> {
-    let mut header = vec!["rpm".to_string()];
-    for (k, _) in f.designs.iter().enumerate() {
-        header.push(format!("peak_{k}"));
-        header.push(format!("rms_{k}"));
+    let mut header = vec!["engine_speed_rpm".to_string()];
+    for (name, _) in &f.designs {
+        let d = column_key(name);
+        header.push(format!("{d}_peak_seat_accel_m_s2"));
+        header.push(format!("{d}_rms_seat_accel_m_s2"));
     }
     let bins = f.curves.first().map_or(&[][..], |c| &c.rpm[..]);
     let rows: Vec<Vec<f64>> = bins
@@ -71,4 +74,51 @@ pub fn files(f: &Fig4) -> Result<FileSet, HemoptError> {
         ("fig4.csv".into(), csv),
         ("fig4.svg".into(), render_svg(&panels)?.into_bytes()),
     ])
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+    use crate::study::RunUpCurve;
+
+    fn curve(scale: f64) -> RunUpCurve {
+        RunUpCurve {
+            rpm: vec![1025.0, 1075.0],
+            peak: vec![0.8 * scale, 0.9 * scale],
+            rms: vec![0.5 * scale, 0.6 * scale],
+            objective: 0.0,
+        }
+    }
+
+    #[test]
+    fn each_design_has_a_peak_and_an_rms_column_named_with_its_unit() {
+        let f = Fig4 {
+            designs: vec![
+                ("original".into(), vec![1.0; 5]),
+                ("optimized in model No. 2".into(), vec![0.5; 5]),
+            ],
+            curves: vec![curve(1.0), curve(0.5)],
+        };
+        let files = files(&f).unwrap();
+        let (_, bytes) = files.iter().find(|(n, _)| n == "fig4.csv").unwrap();
+        let mut r = csv::Reader::from_reader(&bytes[..]);
+        let header: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
+        assert_eq!(
+            header,
+            [
+                "engine_speed_rpm",
+                "original_peak_seat_accel_m_s2",
+                "original_rms_seat_accel_m_s2",
+                "optimized_in_model_no_2_peak_seat_accel_m_s2",
+                "optimized_in_model_no_2_rms_seat_accel_m_s2",
+            ]
+        );
+        let rows: Vec<Vec<f64>> = r
+            .records()
+            .map(|x| x.unwrap().iter().map(|v| v.parse().unwrap()).collect())
+            .collect();
+        // The second bin: its centre, then each design's peak and RMS there.
+        assert_eq!(rows[1], [1075.0, 0.9, 0.6, 0.45, 0.3]);
+    }
 }
