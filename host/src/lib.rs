@@ -12,14 +12,17 @@
 //! - [`error`]: the host's error type, exit statuses and messages in the user's terms;
 //! - [`output`]: output files staged, locked and published whole; stdout that a
 //!   closed pipe cannot break;
+//! - [`progress`]: progress bars on a terminal's standard error, one labelled
+//!   line per concurrent job (handed down by the command line);
 //! - [`config`]: the TOML configuration over the built-in defaults, validated;
 //! - [`models`]: the model registry — configuration × model × design → a model with
 //!   its integrator; objectives, the cached baseline, streamed time series;
 //! - [`design`]: designs in the user's terms (each variable named, with its
 //!   physical value and unit, and the bound it sits on); the `[hem]` values a
 //!   model does not use, refused;
-//! - [`dynstiff`], [`modes`]: the mount on a shaker; natural frequencies of the
-//!   linearized vehicle models;
+//! - [`dynstiff`], [`modes`]: the mount on a shaker; the undamped modes of the
+//!   vehicle models' mechanics, the damped modes of the whole linearized models
+//!   (fluid included) and their Campbell diagram;
 //! - [`fit`]: mount parameters fitted to measured dynamic stiffness (the mount
 //!   on the shaker as the forward model);
 //! - [`dts_driver`], [`dtsbench`]: the core's DTS driven in parallel batches; DTS on
@@ -45,6 +48,7 @@ pub mod models;
 pub mod modes;
 pub mod output;
 pub mod plot;
+pub mod progress;
 pub mod report;
 pub mod reproduce;
 pub mod study;

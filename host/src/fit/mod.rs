@@ -70,8 +70,8 @@ pub struct FitSettings {
     pub max_iterations: usize,
     /// The dynamic-stiffness settings of every evaluation.
     pub dynstiff: DynStiffSettings,
-    /// Show a bar over the starts on a terminal.
-    pub progress: bool,
+    /// Where the bar over the starts is drawn (hidden unless on a terminal).
+    pub progress: crate::progress::Progress,
 }
 
 impl FitSettings {
@@ -84,7 +84,7 @@ impl FitSettings {
             bound_factor: 10.0,
             max_iterations: 30,
             dynstiff: DynStiffSettings::default(),
-            progress: false,
+            progress: crate::progress::Progress::hidden(),
         }
     }
 }
@@ -283,7 +283,9 @@ pub fn fit(
         half_width,
         max_iterations: settings.max_iterations,
     };
-    let bar = progress_bar(settings.progress, settings.starts);
+    let bar = settings
+        .progress
+        .count("fit", settings.starts as u64, "starts");
     let mut outcomes: Vec<Option<StartOutcome>> = Vec::new();
     let mut evaluations = 0;
     let mut best: Option<(usize, f64)> = None;
@@ -309,17 +311,9 @@ pub fn fit(
             best = Some((k, cost));
         }
         outcomes.push(Some(o));
-        if let Some(b) = &bar {
-            let rms_best = best.map_or(f64::NAN, |(_, c)| {
-                (2.0 * c / (2 * data.len()) as f64).sqrt()
-            });
-            b.set_message(format!("best residual RMS {rms_best:.3e}"));
-            b.inc(1);
-        }
+        bar.inc();
     }
-    if let Some(b) = bar {
-        b.finish_and_clear();
-    }
+    drop(bar);
     let (best_start, _) = best.unwrap_or((0, f64::INFINITY));
     let Some(Some(best)) = outcomes.get(best_start).cloned() else {
         return Err(HemoptError::Numerical {
@@ -485,24 +479,4 @@ pub fn value_of(raw: &HemRaw<f64>, name: &str) -> Option<f64> {
 pub fn value_mut<'a>(raw: &'a mut HemRaw<f64>, name: &str) -> Option<&'a mut f64> {
     let (i, _) = hem_parameter(name)?;
     raw.values_mut().into_iter().nth(i)
-}
-
-/// A bar over the starts on standard error, when wanted and on a terminal.
-fn progress_bar(wanted: bool, starts: usize) -> Option<indicatif::ProgressBar> {
-    use std::io::IsTerminal;
-    if !wanted || !std::io::stderr().is_terminal() {
-        return None;
-    }
-    let bar = indicatif::ProgressBar::with_draw_target(
-        Some(starts as u64),
-        indicatif::ProgressDrawTarget::stderr(),
-    );
-    if let Ok(style) = indicatif::ProgressStyle::with_template(
-        "{spinner} fit {bar:20} start {pos}/{len}, {msg}, {elapsed} (about {eta} left)",
-    ) {
-        bar.set_style(style);
-    }
-    bar.set_message("first start");
-    bar.enable_steady_tick(std::time::Duration::from_millis(200));
-    Some(bar)
 }
