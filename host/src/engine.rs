@@ -55,7 +55,9 @@ pub struct EngineConfigError {
 }
 
 /// Sense in which the crank turns.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema, Default,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum CrankRotation {
     /// Right-handed about the NVHteam `+y` axis (the top of the crank moves rearward).
@@ -75,7 +77,7 @@ impl CrankRotation {
 }
 
 /// One cylinder.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct CylinderConfig {
     /// Angle of the bore from the V bisector (deg), positive in the crank's sense.
@@ -87,7 +89,7 @@ pub struct CylinderConfig {
 }
 
 /// One crank counterweight.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct CounterweightConfig {
     /// Angle of the counterweight at `θ = 0` (deg), from the vertical.
@@ -100,7 +102,7 @@ pub struct CounterweightConfig {
 
 /// Optional second-order gas (firing) torque about the crank axis:
 /// `T_g (ω/ω_ref)² sin(2θ + φ_g)`, in the crank's sense.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct GasTorqueConfig {
     /// Amplitude `T_g` at the reference speed (N·m); 0 turns it off.
@@ -125,7 +127,7 @@ impl Default for GasTorqueConfig {
 }
 
 /// Geometry of the engine's moving parts.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct EngineConfig {
     /// Reciprocating mass per cylinder `m` (kg): piston, pin, rings, ≈ ⅓ of the rod.

@@ -23,7 +23,7 @@ pub const MAX_VARIABLES: usize = 12;
 pub const MAX_RATIO: f64 = 100.0;
 
 /// The `[design]` table as written.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct DesignConfig {
     /// `[hem]` keys of the design variables, in the order of every ratio array.

@@ -9,7 +9,7 @@ use hemopt_core::ParamError;
 use serde::{Deserialize, Serialize};
 
 /// The decoupler model, as named in the configuration.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum DecouplerKind {
     /// Eqs. (5) and (8).

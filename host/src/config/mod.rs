@@ -4,6 +4,7 @@
 //! A configuration file overrides any subset of the defaults; unknown keys are
 //! refused. [`Config::validate`] checks every field and names the first bad one.
 //!
+//! - `commented`: the configuration as TOML with a comment on every key;
 //! - [`design`]: the `[design]` table, the design variables and their bounds;
 //! - [`hem`]: the `[hem]` table, read, written, commented and documented through
 //!   the core's one list of the mount's parameters;
@@ -18,6 +19,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::HemoptError;
 
+mod commented;
 pub mod design;
 pub mod hem;
 
@@ -25,7 +27,7 @@ pub use design::{DesignConfig, DesignPoint, DesignSpace};
 pub use hem::{DecouplerKind, HemConfig, VEHICLE_UNUSED_HEM_KEYS};
 
 /// Model No. 3 (seed Section IV.B).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct SingleConfig {
     /// The supported mass (kg): one third of the engine mass, 139.5/3.
@@ -44,7 +46,7 @@ impl Default for SingleConfig {
 }
 
 /// The engine run-up of the objective (seed Section IV.B: 1000 → 5000 rpm).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct RunUpConfig {
     /// Start speed (rpm).
@@ -93,7 +95,7 @@ impl RunUpConfig {
 }
 
 /// Sampling and band limit of the objective.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct ObjectiveConfig {
     /// Output sample rate (Hz).
@@ -112,7 +114,7 @@ impl Default for ObjectiveConfig {
 }
 
 /// Integrator choice.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum Method {
     /// L-stable Rosenbrock 2(3) (`ode23s`) with dense output.
@@ -126,7 +128,7 @@ pub enum Method {
 }
 
 /// Integrator settings.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct IntegratorConfig {
     /// Method.
@@ -155,7 +157,7 @@ impl Default for IntegratorConfig {
 
 /// Settings of `hemopt reproduce` and `hemopt study params`; `quick_*` values
 /// replace their full counterparts under `--quick`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct ReproduceConfig {
     /// DTS evaluation budget per model.
@@ -213,10 +215,12 @@ impl Default for ReproduceConfig {
 }
 
 /// The whole configuration.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema, Default)]
 #[serde(deny_unknown_fields, default)]
 pub struct Config {
-    /// The mount (all three mounts of models No. 1 and 2 share it).
+    /// The mount (all three mounts of models No. 1 and 2 share it); its keys are
+    /// commented from the core's parameter list, not from this schema.
+    #[schemars(skip)]
     pub hem: HemConfig,
     /// The design variables and their bounds.
     pub design: DesignConfig,
@@ -271,21 +275,10 @@ impl Config {
         toml::to_string(self).unwrap_or_default()
     }
 
-    /// The configuration as TOML for a person to edit: `[hem]` first, every key
-    /// with a comment (meaning, unit, allowed range, source) and its value in
-    /// engineering notation; the other tables after it.
+    /// The configuration as TOML for a person to edit, a comment above every
+    /// key (`commented`): `[hem]` and `[design]` first, the other tables after.
     pub fn to_commented_toml(&self) -> String {
-        let mut rest = toml::Table::try_from(self).unwrap_or_default();
-        rest.remove("hem");
-        rest.remove("design");
-        format!(
-            "# hemopt configuration: every key optional; give a changed subset with --config FILE.\n\
-             # Units are SI unless the key names its unit; docs/parameters.md gives the sources.\n\n\
-             {}\n{}\n{}",
-            self.hem.to_commented_toml(),
-            self.design.to_commented_toml(),
-            toml::to_string(&rest).unwrap_or_default()
-        )
+        commented::commented_toml(self)
     }
 
     /// Check every field; the error names the first bad one.

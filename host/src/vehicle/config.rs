@@ -46,7 +46,7 @@ use super::error::config_err;
 use super::VehicleError;
 
 /// Models No. 1 and No. 2: powertrain, body, suspension.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema, Default)]
 #[serde(deny_unknown_fields, default)]
 pub struct VehicleConfig {
     /// The engine and its mounts (model No. 2 uses only this).
@@ -58,7 +58,7 @@ pub struct VehicleConfig {
 }
 
 /// The engine as a rigid body on three mounts.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct PowertrainConfig {
     /// Engine mass (kg). Source: NVHteam `Hydraulic/InputParameters.m` (baseline §3.1).
@@ -77,7 +77,7 @@ fn vertical() -> f64 {
 }
 
 /// One mount: position and rubber per direction; the fluid is the core's.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct MountConfig {
     /// A label.
@@ -141,7 +141,7 @@ impl Default for PowertrainConfig {
 }
 
 /// The sprung body (without the engine).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct BodyConfig {
     /// Sprung mass without the engine (kg). Source: NVHteam "Ohadi's Data" (§2.1).
@@ -170,7 +170,7 @@ impl Default for BodyConfig {
 }
 
 /// One axle: two suspensions, two wheels, two tyres (left and right alike).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct AxleConfig {
     /// Axle position along NVHteam x from the body CG (m; front negative).
@@ -189,7 +189,7 @@ pub struct AxleConfig {
 
 /// Front and rear axles. Source: NVHteam "Ohadi's Data" (§2.1); a = b = 1.40 m is
 /// kept as sourced (§6).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct SuspensionConfig {
     /// Front axle.
