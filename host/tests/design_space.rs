@@ -55,40 +55,42 @@ fn a_ratio_on_a_chosen_variable_is_that_parameter_changed_by_hand() {
     }
 }
 
+/// Model No. 2's objective for `design` under `cfg` equals that of the baseline
+/// design with every mount's rubber changed by `by_hand`.
+fn same_as_by_hand(
+    cfg: &Config,
+    design: &dyn hemopt_core::hem::Design<f64>,
+    by_hand: impl Fn(&mut hemopt::vehicle::config::MountConfig),
+) {
+    let mut changed = short(Config::default());
+    changed
+        .vehicle
+        .powertrain
+        .mounts
+        .iter_mut()
+        .for_each(by_hand);
+    let a = models::evaluate(cfg, ModelKind::Powertrain, design)
+        .unwrap()
+        .objective;
+    let b = models::evaluate(&changed, ModelKind::Powertrain, &DesignRatios::baseline())
+        .unwrap()
+        .objective;
+    assert!((a - b).abs() <= 1e-12 * b.abs(), "{a} vs {b}");
+}
+
 #[test]
 fn the_rubber_ratios_scale_every_vehicle_mount_s_rubber() {
     // C_r as a variable in model No. 2 = each mount's damping doubled by hand.
     let cr = short(with_design("[design]\nvariables = [\"c_r\"]\n"));
     let p = cr.design_space().unwrap().parse("--ratios", "2").unwrap();
-    let mut by_hand = short(Config::default());
-    for m in by_hand.vehicle.powertrain.mounts.iter_mut() {
-        for c in m.damping_n_s_per_m.iter_mut() {
-            *c *= 2.0;
-        }
-    }
-    let a = models::evaluate(&cr, ModelKind::Powertrain, &p)
-        .unwrap()
-        .objective;
-    let b = models::evaluate(&by_hand, ModelKind::Powertrain, &DesignRatios::baseline())
-        .unwrap()
-        .objective;
-    assert!((a - b).abs() <= 1e-12 * b.abs(), "{a} vs {b}");
+    same_as_by_hand(&cr, &p, |m| {
+        m.damping_n_s_per_m.iter_mut().for_each(|c| *c *= 2.0)
+    });
     // And K_r as a ratio = each mount's stiffness scaled by hand.
-    let kr = short(Config::default());
     let p = DesignRatios::new([0.7, 1.0, 1.0, 1.0, 1.0]).unwrap();
-    let mut by_hand = short(Config::default());
-    for m in by_hand.vehicle.powertrain.mounts.iter_mut() {
-        for k in m.stiffness_n_per_m.iter_mut() {
-            *k *= 0.7;
-        }
-    }
-    let a = models::evaluate(&kr, ModelKind::Powertrain, &p)
-        .unwrap()
-        .objective;
-    let b = models::evaluate(&by_hand, ModelKind::Powertrain, &DesignRatios::baseline())
-        .unwrap()
-        .objective;
-    assert!((a - b).abs() <= 1e-12 * b.abs(), "{a} vs {b}");
+    same_as_by_hand(&short(Config::default()), &p, |m| {
+        m.stiffness_n_per_m.iter_mut().for_each(|k| *k *= 0.7)
+    });
 }
 
 #[test]

@@ -268,20 +268,13 @@ fn describe(d: &Dynamics, re: &[f64], im: &[f64], lambda: Complex<f64>) -> Dampe
     // A mode whose energy is mostly in the fluid is named by its mounts, the
     // others by their coordinates.
     let named = if fluid_share > 0.5 { &fl } else { &kin };
-    let words: Vec<String> = named
-        .iter()
-        .take(3)
-        .enumerate()
-        .filter(|(i, (_, f))| *i == 0 || *f >= 0.15)
-        .map(|(_, (name, f))| format!("{name} {:.0} %", 100.0 * f))
-        .collect();
     let norm = lambda.norm();
     DampedMode {
         frequency_hz: norm / (2.0 * std::f64::consts::PI),
         damped_frequency_hz: lambda.im / (2.0 * std::f64::consts::PI),
         damping_ratio: -lambda.re / norm,
         fluid_energy_share: fluid_share,
-        description: words.join(", "),
+        description: super::dominant(named),
         kinetic_shares: kin,
         fluid_shares: fl,
     }

@@ -130,24 +130,33 @@ pub fn modes_with_design(
             .map(|(name, (a, b))| (*name, a * b / total))
             .collect();
         part.sort_by(|a, b| b.1.total_cmp(&a.1));
-        let mut words: Vec<String> = part
-            .iter()
-            .take(3)
-            .enumerate()
-            .filter(|(i, (_, f))| *i == 0 || *f >= 0.15)
-            .map(|(_, (name, f))| format!("{name} {:.0} %", 100.0 * f))
-            .collect();
-        if words.is_empty() {
-            words.push("—".to_string());
-        }
+        let description = dominant(&part);
         out.push(Mode {
             frequency_hz: l.max(0.0).sqrt() / (2.0 * std::f64::consts::PI),
-            description: words.join(", "),
+            description,
             participation: part,
         });
     }
     out.sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
     Ok(out)
+}
+
+/// A mode in words from its energy `shares` (largest first): the first entry
+/// and any other of the first three with at least 15 %, `engine roll (θy) 57 %,
+/// engine pitch (θz) 19 %`; `—` when there are none.
+pub(crate) fn dominant<S: AsRef<str>>(shares: &[(S, f64)]) -> String {
+    let words: Vec<String> = shares
+        .iter()
+        .take(3)
+        .enumerate()
+        .filter(|(i, (_, f))| *i == 0 || *f >= 0.15)
+        .map(|(_, (name, f))| format!("{} {:.0} %", name.as_ref(), 100.0 * f))
+        .collect();
+    if words.is_empty() {
+        "—".to_string()
+    } else {
+        words.join(", ")
+    }
 }
 
 /// Eigenvalues `λ = ω²` and `M`-orthonormal eigenvectors (columns of an n×n
