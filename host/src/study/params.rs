@@ -1,0 +1,257 @@
+//! The parameter study of Fig. 3 (seed Section III): each of twelve mount
+//! parameters at ×0.5, ×1, ×2, the steady peaks over the speeds, the ranking.
+
+use hemopt_core::hem::DesignRatios;
+use rayon::prelude::*;
+use serde::Serialize;
+
+use super::steady::{steady_peak, SteadyPeak, SteadySettings};
+use crate::config::Config;
+use crate::error::HemoptError;
+use crate::models::ModelKind;
+use crate::progress::Progress;
+
+/// The twelve HEM parameters of the parameter study (seed Section III), by the
+/// paper's symbols of the core's parameter list
+/// ([`HEM_PARAMETERS`](hemopt_core::hem::HEM_PARAMETERS)).
+pub const STUDY_PARAMETERS: [&str; 12] = [
+    "K_r", "C_r", "C_1", "C_2", "I_i", "R_i", "I_d", "R_d", "C_b", "I_b", "R_b", "A_b",
+];
+
+/// The configuration key (`[hem]`) of a study parameter's symbol, or of a key.
+pub fn study_parameter_key(name: &str) -> Option<&'static str> {
+    hemopt_core::hem::HEM_PARAMETERS
+        .iter()
+        .find(|p| p.symbol == name || p.name == name)
+        .map(|p| p.name)
+}
+
+/// A configuration with parameter `name` (a symbol as in [`STUDY_PARAMETERS`] or
+/// a `[hem]` key) multiplied by `factor`.
+pub fn scaled_parameter(cfg: &Config, name: &str, factor: f64) -> Result<Config, HemoptError> {
+    let mut c = cfg.clone();
+    let key = study_parameter_key(name);
+    let Some(slot) = key.and_then(|k| c.hem.get_mut(k)) else {
+        return Err(HemoptError::Input {
+            field: "parameter".into(),
+            message: format!(
+                "`{name}` is not a HEM parameter; allowed: {}",
+                STUDY_PARAMETERS.join(", ")
+            ),
+        });
+    };
+    *slot *= factor;
+    // In models No. 1 and 2 each mount carries its own rubber (per direction);
+    // K_r and C_r scale it there too, as the K_r design ratio does.
+    for m in c.vehicle.powertrain.mounts.iter_mut() {
+        match key.unwrap_or_default() {
+            "k_r" => m.stiffness_n_per_m.iter_mut().for_each(|k| *k *= factor),
+            "c_r" => m.damping_n_s_per_m.iter_mut().for_each(|k| *k *= factor),
+            _ => {}
+        }
+    }
+    c.validate()?;
+    Ok(c)
+}
+
+/// One curve of Fig. 3: steady-state peak versus speed for a parameter factor.
+#[derive(Debug, Clone, Serialize)]
+pub struct StudyCurve {
+    /// Parameter name.
+    pub parameter: String,
+    /// Factor on the baseline value (0.5, 1 or 2).
+    pub factor: f64,
+    /// Points (rpm, peak).
+    pub points: Vec<SteadyPeak>,
+}
+
+/// Influence of one parameter: mean over the grid of |peak(×2) − peak(×0.5)| / peak(×1).
+#[derive(Debug, Clone, Serialize)]
+pub struct Influence {
+    /// Parameter name.
+    pub parameter: String,
+    /// Mean relative change of the peak between ×0.5 and ×2.
+    pub influence: f64,
+}
+
+/// Settings of the parameter study.
+#[derive(Debug, Clone)]
+pub struct StudySettings {
+    /// Engine speeds (rpm).
+    pub rpms: Vec<f64>,
+    /// Factors on each parameter.
+    pub factors: Vec<f64>,
+    /// Steady-state detection.
+    pub steady: SteadySettings,
+    /// Parameters studied.
+    pub parameters: Vec<String>,
+    /// Where its bar goes (steady-state runs done of their total).
+    pub progress: Progress,
+}
+
+/// A parameter variation the mount cannot take (e.g. a bell plate larger than the
+/// mount area), left out of the study.
+#[derive(Debug, Clone, Serialize)]
+pub struct Infeasible {
+    /// Parameter name.
+    pub parameter: String,
+    /// Factor on the baseline value.
+    pub factor: f64,
+    /// The validation message.
+    pub reason: String,
+}
+
+/// The outcome of the parameter study.
+#[derive(Debug, Clone, Serialize)]
+pub struct StudyOutcome {
+    /// One curve per feasible (parameter, factor).
+    pub curves: Vec<StudyCurve>,
+    /// Parameters by influence, largest first.
+    pub ranking: Vec<Influence>,
+    /// Variations left out.
+    pub infeasible: Vec<Infeasible>,
+}
+
+/// The parameter study of Fig. 3 on model No. 1: curves and a ranking.
+pub fn parameter_study(cfg: &Config, s: &StudySettings) -> Result<StudyOutcome, HemoptError> {
+    // Every (parameter, factor, rpm) is independent: one flat parallel map, with
+    // the baseline computed once.
+    let mut variants: Vec<(String, f64, Config)> = Vec::new();
+    let mut infeasible = Vec::new();
+    for p in &s.parameters {
+        for &f in &s.factors {
+            if f == 1.0 {
+                continue;
+            }
+            match scaled_parameter(cfg, p, f) {
+                Ok(c) => variants.push((p.clone(), f, c)),
+                Err(HemoptError::Input { field, message }) if field == "parameter" => {
+                    return Err(HemoptError::Input { field, message })
+                }
+                Err(e) => infeasible.push(Infeasible {
+                    parameter: p.clone(),
+                    factor: f,
+                    reason: e.to_string(),
+                }),
+            }
+        }
+    }
+    let jobs: Vec<(usize, f64)> = (0..variants.len())
+        .flat_map(|v| s.rpms.iter().map(move |&r| (v, r)))
+        .collect();
+    let design = DesignRatios::baseline();
+    let bar = s.progress.count(
+        "parameter study",
+        (s.rpms.len() + jobs.len()) as u64,
+        "steady-state runs",
+    );
+    let tick = || bar.inc();
+    let base: Vec<SteadyPeak> = s
+        .rpms
+        .par_iter()
+        .map(|&r| steady_peak(cfg, ModelKind::Full, &design, r, s.steady))
+        .inspect(|_| tick())
+        .collect::<Result<_, _>>()?;
+    let results: Vec<SteadyPeak> = jobs
+        .par_iter()
+        .map(|&(v, r)| steady_peak(&variants[v].2, ModelKind::Full, &design, r, s.steady))
+        .inspect(|_| tick())
+        .collect::<Result<_, _>>()?;
+    drop(bar);
+    let mut curves = Vec::new();
+    let mut ranking = Vec::new();
+    let n = s.rpms.len();
+    for p in &s.parameters {
+        let mut by_factor: Vec<(f64, Vec<SteadyPeak>)> = Vec::new();
+        for &f in &s.factors {
+            if f == 1.0 {
+                by_factor.push((f, base.clone()));
+            } else if let Some(v) = variants.iter().position(|(q, g, _)| q == p && *g == f) {
+                by_factor.push((f, results[v * n..(v + 1) * n].to_vec()));
+            }
+        }
+        // Influence: the spread of the curves that exist, relative to the baseline.
+        let lo = by_factor
+            .iter()
+            .filter(|(f, _)| *f != 1.0)
+            .min_by(|a, b| a.0.total_cmp(&b.0));
+        let hi = by_factor
+            .iter()
+            .filter(|(f, _)| *f != 1.0)
+            .max_by(|a, b| a.0.total_cmp(&b.0));
+        let spread = |a: &[SteadyPeak], b: &[SteadyPeak]| {
+            a.iter()
+                .zip(b)
+                .zip(&base)
+                .map(|((x, y), z)| (y.peak - x.peak).abs() / z.peak.max(f64::MIN_POSITIVE))
+                .sum::<f64>()
+                / n.max(1) as f64
+        };
+        let influence = match (lo, hi) {
+            (Some((fa, a)), Some((fb, b))) if fa != fb => spread(a, b),
+            // One variation only: its distance from the baseline, doubled to
+            // compare with a two-sided spread.
+            (Some((_, a)), _) => 2.0 * spread(a, &base),
+            _ => 0.0,
+        };
+        ranking.push(Influence {
+            parameter: p.clone(),
+            influence,
+        });
+        for (f, pts) in by_factor {
+            curves.push(StudyCurve {
+                parameter: p.clone(),
+                factor: f,
+                points: pts,
+            });
+        }
+    }
+    ranking.sort_by(|a, b| b.influence.total_cmp(&a.influence));
+    Ok(StudyOutcome {
+        curves,
+        ranking,
+        infeasible,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rubber_parameters_scale_every_mount_of_the_vehicle_too() {
+        let c0 = Config::default();
+        let c = scaled_parameter(&c0, "K_r", 2.0).unwrap();
+        assert_eq!(c.hem.get("k_r"), c0.hem.get("k_r").map(|k| 2.0 * k));
+        for (a, b) in c
+            .vehicle
+            .powertrain
+            .mounts
+            .iter()
+            .zip(&c0.vehicle.powertrain.mounts)
+        {
+            for (x, y) in a.stiffness_n_per_m.iter().zip(&b.stiffness_n_per_m) {
+                assert_eq!(*x, 2.0 * y);
+            }
+            assert_eq!(a.damping_n_s_per_m, b.damping_n_s_per_m);
+        }
+        let c = scaled_parameter(&c0, "C_r", 0.5).unwrap();
+        assert_eq!(
+            c.vehicle.powertrain.mounts[1].damping_n_s_per_m[2],
+            0.5 * c0.vehicle.powertrain.mounts[1].damping_n_s_per_m[2]
+        );
+    }
+
+    #[test]
+    fn a_bell_plate_larger_than_the_mount_is_refused_and_unknown_names_are_input_errors() {
+        let c0 = Config::default();
+        assert!(matches!(
+            scaled_parameter(&c0, "A_b", 2.0),
+            Err(HemoptError::Param(e)) if e.field == "hem.a_b"
+        ));
+        assert!(matches!(
+            scaled_parameter(&c0, "X_q", 2.0),
+            Err(HemoptError::Input { .. })
+        ));
+    }
+}
