@@ -45,16 +45,40 @@ impl ParamError {
     }
 }
 
+impl ParamError {
+    /// The allowed range, as messages write it: `(0, 1e9]`.
+    pub fn allowed(&self) -> AllowedRange {
+        AllowedRange {
+            min: self.min,
+            max: self.max,
+            min_exclusive: self.min_exclusive,
+        }
+    }
+}
+
+/// The allowed range of a [`ParamError`], displayed `[min, max]` or `(min, max]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AllowedRange {
+    min: f64,
+    max: f64,
+    min_exclusive: bool,
+}
+
+impl core::fmt::Display for AllowedRange {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(if self.min_exclusive { "(" } else { "[" })?;
+        write_num(f, self.min)?;
+        f.write_str(", ")?;
+        write_num(f, self.max)?;
+        f.write_str("]")
+    }
+}
+
 impl core::fmt::Display for ParamError {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        let open = if self.min_exclusive { "(" } else { "[" };
         write!(f, "{} = ", self.field)?;
         write_num(f, self.value)?;
-        write!(f, " is out of range: allowed {open}")?;
-        write_num(f, self.min)?;
-        write!(f, ", ")?;
-        write_num(f, self.max)?;
-        write!(f, "]")
+        write!(f, " is out of range: allowed {}", self.allowed())
     }
 }
 

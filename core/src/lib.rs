@@ -44,5 +44,5 @@ pub mod system;
 #[cfg(any(test, feature = "testfns"))]
 pub mod testfns;
 
-pub use error::{OdeError, ParamError};
+pub use error::{AllowedRange, OdeError, ParamError};
 pub use real::Real;

@@ -21,6 +21,7 @@ fn symmetric() -> VehicleConfig {
         damping_n_s_per_m: [48.3, 106.1, 198.0],
         axis_angle_deg: 80.0,
         hydraulic: true,
+        hem: Default::default(),
     };
     c.powertrain.mounts = [
         side(0.4),
@@ -32,6 +33,7 @@ fn symmetric() -> VehicleConfig {
             damping_n_s_per_m: [78.0, 32.4, 74.3],
             axis_angle_deg: 100.0,
             hydraulic: true,
+            hem: Default::default(),
         },
     ];
     c.body.engine_cg_m = [-0.807, 0.0, 0.312];

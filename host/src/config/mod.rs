@@ -320,21 +320,31 @@ impl Config {
         self.engine
             .validate()
             .map_err(|e| HemoptError::Vehicle(e.into()))?;
-        self.vehicle.validate().map_err(|e| {
-            // Name the field with its table, as the configuration spells it.
-            HemoptError::Vehicle(match e {
-                crate::vehicle::VehicleError::Config {
-                    field,
-                    value,
-                    allowed,
-                } => crate::vehicle::VehicleError::Config {
-                    field: format!("vehicle.{field}"),
-                    value,
-                    allowed,
-                },
-                e => e,
+        let shared = self.hem.params()?;
+        self.vehicle
+            .validate()
+            .and_then(|()| {
+                // Each mount's own fluid with the shared one, as the models build it.
+                for (i, m) in self.vehicle.powertrain.mounts.iter().enumerate() {
+                    m.fluid(i, &shared)?;
+                }
+                Ok(())
             })
-        })?;
+            .map_err(|e| {
+                // Name the field with its table, as the configuration spells it.
+                HemoptError::Vehicle(match e {
+                    crate::vehicle::VehicleError::Config {
+                        field,
+                        value,
+                        allowed,
+                    } => crate::vehicle::VehicleError::Config {
+                        field: format!("vehicle.{field}"),
+                        value,
+                        allowed,
+                    },
+                    e => e,
+                })
+            })?;
         let r = &self.reproduce;
         let count = |name: &'static str, v: u64, lo: f64, hi: f64| {
             ParamError::check(name, v as f64, lo, hi, false)

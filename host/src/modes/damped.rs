@@ -23,7 +23,7 @@ use crate::config::{Config, DecouplerKind};
 use crate::error::HemoptError;
 use crate::models::{self, ModelKind};
 use crate::vehicle::dynamics::{fluid_energy, Dynamics};
-use crate::vehicle::{VehicleSystem, MOUNTS};
+use crate::vehicle::VehicleSystem;
 
 /// Which linearization of the decoupler.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -246,10 +246,10 @@ fn describe(d: &Dynamics, re: &[f64], im: &[f64], lambda: Complex<f64>) -> Dampe
             .map(|(k, name)| (name.to_string(), kinetic(re, k) + kinetic(im, k)))
             .collect();
     let mut fl: Vec<(String, f64)> = Vec::new();
-    for i in 0..MOUNTS.min(d.st.links.len()) {
-        if d.st.links.get(i).is_some_and(|l| l.hydraulic) {
-            let e = fluid_energy(&d.hem, &d.fluid_state(re, i))
-                + fluid_energy(&d.hem, &d.fluid_state(im, i));
+    for (i, (l, hem)) in d.st.links.iter().zip(&d.hems).enumerate() {
+        if l.hydraulic {
+            let e =
+                fluid_energy(hem, &d.fluid_state(re, i)) + fluid_energy(hem, &d.fluid_state(im, i));
             fl.push((format!("fluid of mount {}", i + 1), e));
         }
     }

@@ -75,8 +75,7 @@ fn structure(
     ratios: &(impl Design<f64> + ?Sized),
     fluid: FluidTreatment,
 ) -> Result<Structure, VehicleError> {
-    let fl = hem.with_design(ratios)?;
-    let rubber = RubberScale::of(ratios);
+    let (fluids, rubber) = crate::vehicle::dynamics::design(hem, &cfg.powertrain.mounts, ratios)?;
     let mut st = match kind {
         ModelKind::Powertrain => Structure::powertrain(&cfg.powertrain, rubber)?,
         ModelKind::Full => Structure::full(cfg, rubber)?,
@@ -89,7 +88,7 @@ fn structure(
         }
     };
     if fluid == FluidTreatment::LockedStatic {
-        st.add_axial_stiffness(locked_fluid_stiffness(&fl));
+        st.add_axial_stiffness(&fluids.map(|f| locked_fluid_stiffness(&f)));
     }
     Ok(st)
 }

@@ -2,8 +2,9 @@
 //!
 //! Every position, stiffness and damping is given in the NVHteam data frame
 //! (x rearward, y right, z up) as in `baseline-parameters.md`; the models map them
-//! to the paper's frame. The mount fluid is not here: it is the core's
-//! [`HemParams`](hemopt_core::hem::HemParams), the same for all three mounts.
+//! to the paper's frame. The mount fluid is the core's
+//! [`HemParams`](hemopt_core::hem::HemParams) of the shared `[hem]` table, which a
+//! mount may change for itself (`hem` of [`MountConfig`]).
 //!
 //! TOML shape (every table optional; a given `mounts` array must hold three mounts):
 //!
@@ -41,6 +42,10 @@
 #![allow(clippy::needless_range_loop)]
 
 use serde::{Deserialize, Serialize};
+
+use std::collections::BTreeMap;
+
+use hemopt_core::hem::{hem_parameter, HemParams};
 
 use super::error::config_err;
 use super::VehicleError;
@@ -96,7 +101,62 @@ pub struct MountConfig {
     /// Whether the mount carries the HEM fluid (false: rubber only).
     #[serde(default = "yes")]
     pub hydraulic: bool,
+    /// This mount's own fluid: `[hem]` keys whose value differs here from the
+    /// shared `[hem]` table (SI units, the same allowed ranges), e.g.
+    /// `hem = { i_i = 8.0e6, c_1 = 2.5e-11 }`; empty: the shared mount. Not
+    /// `k_r` or `c_r`: this mount's rubber is `stiffness_n_per_m` and
+    /// `damping_n_s_per_m`.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub hem: BTreeMap<String, f64>,
 }
+
+impl MountConfig {
+    /// This mount's own fluid values as (index in `HEM_PARAMETERS`, value), each
+    /// a known key other than the rubber's and within its range; the error names
+    /// `powertrain.mounts[i].hem.<key>`.
+    fn own_fluid(&self, i: usize) -> Result<Vec<(usize, f64)>, VehicleError> {
+        let mut out = Vec::with_capacity(self.hem.len());
+        for (key, &value) in &self.hem {
+            let field = format!("powertrain.mounts[{i}].hem.{key}");
+            let Some((index, spec)) =
+                hem_parameter(key).filter(|(_, s)| !VEHICLE_RUBBER.contains(&s.name))
+            else {
+                return Err(config_err(
+                    field,
+                    value,
+                    "a key of [hem] other than k_r and c_r (this mount's rubber is stiffness_n_per_m and damping_n_s_per_m)",
+                ));
+            };
+            if let Err(e) = spec.check(value) {
+                return Err(config_err(field, value, &e.allowed().to_string()));
+            }
+            out.push((index, value));
+        }
+        Ok(out)
+    }
+
+    /// The fluid of mount `i`: the shared `hem` with this mount's own values,
+    /// validated (the error names the field under `powertrain.mounts[i].hem`).
+    pub fn fluid(&self, i: usize, shared: &HemParams<f64>) -> Result<HemParams<f64>, VehicleError> {
+        let mut raw = *shared.raw();
+        for (index, value) in self.own_fluid(i)? {
+            if let Some(slot) = raw.values_mut().into_iter().nth(index) {
+                *slot = value;
+            }
+        }
+        HemParams::new(raw).map_err(|e| {
+            config_err(
+                format!("powertrain.mounts[{i}].{}", e.field),
+                e.value,
+                &format!("{} with this mount's own values", e.allowed()),
+            )
+        })
+    }
+}
+
+/// The `[hem]` keys a vehicle mount's `hem` cannot take: its rubber is per
+/// direction.
+const VEHICLE_RUBBER: [&str; 2] = ["k_r", "c_r"];
 
 impl Default for PowertrainConfig {
     /// Baseline §3.1 (NVHteam HEM study set) with three HEMs: rubber of mount 1 from
@@ -118,6 +178,7 @@ impl Default for PowertrainConfig {
                     damping_n_s_per_m: [48.3, 106.1, 198.0],
                     axis_angle_deg: 90.0,
                     hydraulic: true,
+                    hem: BTreeMap::new(),
                 },
                 MountConfig {
                     name: "2 torque strut".to_string(),
@@ -126,6 +187,7 @@ impl Default for PowertrainConfig {
                     damping_n_s_per_m: [78.0, 32.4, 74.3],
                     axis_angle_deg: 90.0,
                     hydraulic: true,
+                    hem: BTreeMap::new(),
                 },
                 MountConfig {
                     name: "3 gearbox side".to_string(),
@@ -134,6 +196,7 @@ impl Default for PowertrainConfig {
                     damping_n_s_per_m: [42.4, 82.8, 79.6],
                     axis_angle_deg: 90.0,
                     hydraulic: true,
+                    hem: BTreeMap::new(),
                 },
             ],
         }
@@ -296,6 +359,7 @@ fn validate_mount(i: usize, m: &MountConfig) -> Result<(), VehicleError> {
     if !a.is_finite() || !(0.0..=180.0).contains(&a) {
         return Err(config_err(name("axis_angle_deg"), a, "[0, 180] deg"));
     }
+    m.own_fluid(i)?;
     Ok(())
 }
 

@@ -12,6 +12,7 @@ use hemopt_core::hem::{Decoupler, HemParams, HEM_STATES, P_1, P_2, P_B, Q_B, Q_D
 use serde::Serialize;
 
 use super::algebra::{cross, dot, invert, mat3_vec, matmul, matvec};
+use super::config::MountConfig;
 use super::structure::Structure;
 use super::{VehicleError, FLUID_STATES, MOUNTS};
 use crate::engine::EngineCoefficients;
@@ -54,7 +55,9 @@ pub(crate) struct FluidLink {
 #[derive(Debug, Clone)]
 pub struct Dynamics {
     pub(crate) st: Structure,
-    pub(crate) hem: HemParams<f64>,
+    /// The fluid of each mount (the shared `[hem]` with the mount's own values,
+    /// after the design).
+    pub(crate) hems: [HemParams<f64>; MOUNTS],
     pub(crate) forcing: EngineCoefficients,
     pub(crate) profile: SpeedProfile<f64>,
     pub(crate) a_q: Vec<f64>,
@@ -86,7 +89,7 @@ pub(crate) fn fluid_energy(hem: &HemParams<f64>, s: &[f64; HEM_STATES]) -> f64 {
 impl Dynamics {
     pub fn new(
         st: Structure,
-        hem: HemParams<f64>,
+        hems: [HemParams<f64>; MOUNTS],
         forcing: EngineCoefficients,
         profile: SpeedProfile<f64>,
     ) -> Result<Self, VehicleError> {
@@ -150,7 +153,7 @@ impl Dynamics {
         }
         Ok(Dynamics {
             st,
-            hem,
+            hems,
             forcing,
             profile,
             a_q,
@@ -178,8 +181,8 @@ impl Dynamics {
             if l.hydraulic {
                 let s = self.fluid_state(y, i);
                 out[i] = (
-                    self.hem.fluid_upper_force(&s),
-                    self.hem.fluid_transmitted_force(&s),
+                    self.hems[i].fluid_upper_force(&s),
+                    self.hems[i].fluid_transmitted_force(&s),
                 );
             }
         }
@@ -204,11 +207,11 @@ impl Dynamics {
                 let s = self.fluid_state(y, i);
                 let xe_dot = dot(&l.w, v);
                 let mut ds = [0.0; HEM_STATES];
-                self.hem.fluid_derivatives(&s, xe_dot, &mut ds);
+                self.hems[i].fluid_derivatives(&s, xe_dot, &mut ds);
                 dydt[o..o + HEM_STATES].copy_from_slice(&ds);
                 ff[i] = (
-                    self.hem.fluid_upper_force(&s),
-                    self.hem.fluid_transmitted_force(&s),
+                    self.hems[i].fluid_upper_force(&s),
+                    self.hems[i].fluid_transmitted_force(&s),
                 );
             } else {
                 dydt[o..o + HEM_STATES].fill(0.0);
@@ -285,7 +288,7 @@ impl Dynamics {
         let mut fl = 0.0;
         for (i, l) in self.st.links.iter().enumerate().take(MOUNTS) {
             if l.hydraulic {
-                fl += fluid_energy(&self.hem, &self.fluid_state(y, i));
+                fl += fluid_energy(&self.hems[i], &self.fluid_state(y, i));
             }
         }
         kin + pot + fl
@@ -306,20 +309,24 @@ impl Dynamics {
             out[j] = s * frac;
             out[n + j] = s * w * frac;
         }
-        let f = self.hem.fluid_atol(x_ref, frac);
-        for i in 0..MOUNTS {
+        for (i, hem) in self.hems.iter().enumerate() {
             let o = 2 * n + i * HEM_STATES;
-            out[o..o + HEM_STATES].copy_from_slice(&f);
+            out[o..o + HEM_STATES].copy_from_slice(&hem.fluid_atol(x_ref, frac));
         }
     }
 }
 
-/// The mount fluid after the design's ratios (`HemParams::with_design`) and the
-/// scale of the per-direction rubber (its ratios on K_r and C_r).
+/// Each mount's fluid (the shared `hem` with the mount's own values) after the
+/// design's ratios (`HemParams::with_design`), and the scale of the
+/// per-direction rubber (the design's ratios on K_r and C_r).
 pub(crate) fn design(
     hem: &HemParams<f64>,
+    mounts: &[MountConfig; MOUNTS],
     design: &(impl hemopt_core::hem::Design<f64> + ?Sized),
-) -> Result<(HemParams<f64>, super::structure::RubberScale), VehicleError> {
-    let fluid = hem.with_design(design)?;
-    Ok((fluid, super::structure::RubberScale::of(design)))
+) -> Result<([HemParams<f64>; MOUNTS], super::structure::RubberScale), VehicleError> {
+    let mut fluids = [*hem; MOUNTS];
+    for (i, (slot, m)) in fluids.iter_mut().zip(mounts).enumerate() {
+        *slot = m.fluid(i, hem)?.with_design(design)?;
+    }
+    Ok((fluids, super::structure::RubberScale::of(design)))
 }

@@ -75,16 +75,16 @@ impl FullVehicleModel {
         forcing: EngineCoefficients,
         profile: SpeedProfile<f64>,
     ) -> Result<Self, VehicleError> {
-        let (fluid, rubber) = design(hem, ratios)?;
+        let (fluid, rubber) = design(hem, &cfg.powertrain.mounts, ratios)?;
         let st = Structure::full(cfg, rubber)?;
         Ok(FullVehicleModel {
             dynamics: Dynamics::new(st, fluid, forcing, profile)?,
         })
     }
 
-    /// The mount fluid after the design ratios.
-    pub fn hem(&self) -> &HemParams<f64> {
-        &self.dynamics.hem
+    /// Each mount's fluid after the design ratios.
+    pub fn hems(&self) -> &[HemParams<f64>; MOUNTS] {
+        &self.dynamics.hems
     }
 
     /// The speed profile.

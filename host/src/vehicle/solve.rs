@@ -85,9 +85,9 @@ impl Dynamics {
             let mut ds = [0.0; HEM_STATES];
             out.hydraulic[i] = true;
             let jp = &mut out.partials[i];
-            self.hem
-                .fluid_derivatives_and_partials(&s, xe_dot, &mut ds, jp);
-            jp.transmitted = self.hem.transmitted_force_partials(&s);
+            let hem = &self.hems[i];
+            hem.fluid_derivatives_and_partials(&s, xe_dot, &mut ds, jp);
+            jp.transmitted = hem.transmitted_force_partials(&s);
         }
         out
     }

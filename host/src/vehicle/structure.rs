@@ -246,10 +246,11 @@ impl Structure {
         Ok(s)
     }
 
-    /// Add the static fluid stiffness `k` along each hydraulic mount's axis.
-    pub fn add_axial_stiffness(&mut self, k: f64) {
+    /// Add the static fluid stiffness of each hydraulic mount (N/m, one per
+    /// mount in order) along its axis.
+    pub fn add_axial_stiffness(&mut self, k_per_mount: &[f64]) {
         let n = self.n;
-        for l in &self.links {
+        for (l, &k) in self.links.iter().zip(k_per_mount) {
             if !l.hydraulic {
                 continue;
             }
