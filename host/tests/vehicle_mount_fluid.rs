@@ -96,7 +96,8 @@ fn keys_a_mount_cannot_take_are_refused_naming_the_field() {
     // The configuration refuses it as it is read, under its table.
     match cfg.validate() {
         Err(e) => assert!(
-            e.to_string().contains("vehicle.powertrain.mounts[0].hem.a_b"),
+            e.to_string()
+                .contains("vehicle.powertrain.mounts[0].hem.a_b"),
             "{e}"
         ),
         Ok(()) => panic!("the configuration must refuse it"),
