@@ -3,7 +3,7 @@
 //! Every position, stiffness and damping is given in the NVHteam data frame
 //! (x rearward, y right, z up) as in `baseline-parameters.md`; the models map them
 //! to the paper's frame. The mount fluid is the core's
-//! [`HemParams`](hemopt_core::hem::HemParams) of the shared `[hem]` table, which a
+//! [`HemParams`] of the shared `[hem]` table, which a
 //! mount may change for itself (`hem` of [`MountConfig`]).
 //!
 //! TOML shape (every table optional; a given `mounts` array must hold three mounts):
