@@ -21,6 +21,8 @@
 //! - [`single`]: model No. 3, a mass on one mount, eq. (10), its structured solve and
 //!   the ECU integrator;
 //! - [`objective`]: streaming band-limited mean square and the sampling loop;
+//! - [`comfort`]: the ISO 2631-1 `W_k` weighting of seated vertical acceleration,
+//!   a streaming filter of the objective's second-order sections;
 //! - [`dts`]: Directed Tabu Search as an ask/tell state machine with const-capacity
 //!   memories; `testfns` (feature `testfns`, off by default): its benchmark
 //!   functions, for the host's benchmark and the tests.
@@ -31,6 +33,7 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod comfort;
 pub mod dts;
 pub mod error;
 pub mod excitation;

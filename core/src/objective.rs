@@ -17,7 +17,8 @@ use crate::ode::Integrator;
 use crate::real::Real;
 pub use crate::system::Model;
 
-/// A second-order low-pass section (transposed direct form II).
+/// A second-order section (transposed direct form II): a low-pass here, any
+/// analog second-order section through [`Biquad::bilinear`].
 #[derive(Debug, Clone, Copy)]
 pub struct Biquad<R: Real> {
     b0: R,
@@ -30,21 +31,54 @@ pub struct Biquad<R: Real> {
 }
 
 impl<R: Real> Biquad<R> {
-    /// Butterworth low-pass with cut-off `fc` (Hz) at sample rate `fs` (Hz).
-    pub fn butterworth_lowpass(fc: R, fs: R) -> Self {
-        let k = tan_series(R::PI * fc / fs);
-        let s2 = R::of(2.0).sqrt();
-        let norm = R::ONE / (R::ONE + s2 * k + k * k);
-        let b0 = k * k * norm;
+    /// The analog section `H(s) = (n2 s² + n1 s + n0) / (d2 s² + d1 s + d0)`
+    /// (`n = [n0, n1, n2]`, `d = [d0, d1, d2]`, `s` in rad/s) at sample rate `fs`
+    /// (Hz) by the bilinear transform pre-warped at `f_warp` (Hz, below
+    /// 0.46·`fs`): `s = K (1 − z⁻¹)/(1 + z⁻¹)`, `K = ω_w / tan(ω_w / 2 f_s)`, so
+    /// that the digital response equals the analog one at `f_warp`.
+    pub fn bilinear(n: [R; 3], d: [R; 3], f_warp: R, fs: R) -> Self {
+        let two = R::of(2.0);
+        let w = two * R::PI * f_warp;
+        let k = w / tan_series(R::PI * f_warp / fs);
+        let k2 = k * k;
+        let [n0, n1, n2] = n;
+        let [d0, d1, d2] = d;
+        let norm = R::ONE / (d2 * k2 + d1 * k + d0);
         Biquad {
-            b0,
-            b1: R::of(2.0) * b0,
-            b2: b0,
-            a1: R::of(2.0) * (k * k - R::ONE) * norm,
-            a2: (R::ONE - s2 * k + k * k) * norm,
+            b0: (n2 * k2 + n1 * k + n0) * norm,
+            b1: two * (n0 - n2 * k2) * norm,
+            b2: (n2 * k2 - n1 * k + n0) * norm,
+            a1: two * (d0 - d2 * k2) * norm,
+            a2: (d2 * k2 - d1 * k + d0) * norm,
             z1: R::ZERO,
             z2: R::ZERO,
         }
+    }
+    /// The gain `|H(e^{iωT})|` of the section at `f` (Hz) for sample rate `fs`.
+    pub fn gain(&self, f: R, fs: R) -> R {
+        let (s1, c1) = (R::of(2.0) * R::PI * f / fs).sin_cos();
+        let (s2, c2) = (R::of(4.0) * R::PI * f / fs).sin_cos();
+        // H = (b0 + b1 z⁻¹ + b2 z⁻²) / (1 + a1 z⁻¹ + a2 z⁻²), z⁻ᵏ = cos kθ − i sin kθ.
+        let (nr, ni) = (
+            self.b0 + self.b1 * c1 + self.b2 * c2,
+            -(self.b1 * s1 + self.b2 * s2),
+        );
+        let (dr, di) = (
+            R::ONE + self.a1 * c1 + self.a2 * c2,
+            -(self.a1 * s1 + self.a2 * s2),
+        );
+        ((nr * nr + ni * ni) / (dr * dr + di * di)).sqrt()
+    }
+    /// Butterworth low-pass with cut-off `fc` (Hz) at sample rate `fs` (Hz): the
+    /// bilinear transform, pre-warped at `fc`, of `ω_c² / (s² + √2 ω_c s + ω_c²)`.
+    pub fn butterworth_lowpass(fc: R, fs: R) -> Self {
+        let w = R::of(2.0) * R::PI * fc;
+        Self::bilinear(
+            [w * w, R::ZERO, R::ZERO],
+            [w * w, R::of(2.0).sqrt() * w, R::ONE],
+            fc,
+            fs,
+        )
     }
     /// Filter one sample.
     pub fn push(&mut self, x: R) -> R {

@@ -35,6 +35,9 @@ pub struct Average {
     pub model: u8,
     /// Mean of the rows' `improvement_reference_percent`.
     pub improvement_reference_percent: f64,
+    /// How many designs it is the mean of (G and the distinct local optima
+    /// found: up to 1 + `reproduce.local_points`).
+    pub designs: usize,
 }
 
 /// Table I.
@@ -265,6 +268,7 @@ pub fn table1(
             Average {
                 model: m,
                 improvement_reference_percent: v.iter().sum::<f64>() / v.len().max(1) as f64,
+                designs: v.len(),
             }
         })
         .collect();

@@ -49,18 +49,26 @@ pub fn files(curves: &[StudyCurve], ranking: &[Influence]) -> Result<FileSet, He
     )?;
     out.push(("fig3.csv".into(), bytes));
     let rank = csv_records(
-        &["rank", "parameter", "influence_relative"],
+        &[
+            "rank",
+            "parameter",
+            "influence_relative",
+            "steady_speeds",
+            "unsteady_speeds_left_out",
+        ],
         ranking.iter().enumerate().map(|(k, r)| {
             vec![
                 (k + 1).to_string(),
                 config_key(&r.parameter),
                 format!("{:.6}", r.influence),
+                r.speeds.to_string(),
+                r.unsteady_speeds.to_string(),
             ]
         }),
     )?;
     out.push(("fig3-ranking.csv".into(), rank));
     for p in study::STUDY_PARAMETERS {
-        let series: Vec<Series> = curves
+        let mut series: Vec<Series> = curves
             .iter()
             .filter(|c| c.parameter == p)
             .map(|c| Series {
@@ -69,6 +77,25 @@ pub fn files(curves: &[StudyCurve], ranking: &[Influence]) -> Result<FileSet, He
                 marks: false,
             })
             .collect();
+        // Points that did not settle within the time limit, marked: their peak
+        // is not a steady-state one (left out of the ranking).
+        let unsteady: Vec<(f64, f64)> = curves
+            .iter()
+            .filter(|c| c.parameter == p)
+            .flat_map(|c| {
+                c.points
+                    .iter()
+                    .filter(|q| !q.steady)
+                    .map(|q| (q.rpm, q.peak))
+            })
+            .collect();
+        if !unsteady.is_empty() {
+            series.push(Series {
+                name: "not steady within the time limit".into(),
+                points: unsteady,
+                marks: true,
+            });
+        }
         if series.is_empty() {
             continue;
         }
@@ -132,6 +159,8 @@ mod tests {
         let ranking = [Influence {
             parameter: "C_1".into(),
             influence: 0.5,
+            speeds: 1,
+            unsteady_speeds: 0,
         }];
         let files = files(&curves, &ranking).unwrap();
         let read = |name: &str| {
@@ -162,7 +191,16 @@ mod tests {
         assert_eq!(rows[1][3].parse::<f64>().unwrap(), 0.125);
         assert_eq!((&rows[1][4][..], &rows[1][5][..]), ("40", "1"));
         let (h, rows) = read("fig3-ranking.csv");
-        assert_eq!(h, ["rank", "parameter", "influence_relative"]);
-        assert_eq!(rows, [["1", "c_1", "0.500000"]]);
+        assert_eq!(
+            h,
+            [
+                "rank",
+                "parameter",
+                "influence_relative",
+                "steady_speeds",
+                "unsteady_speeds_left_out"
+            ]
+        );
+        assert_eq!(rows, [["1", "c_1", "0.500000", "1", "0"]]);
     }
 }

@@ -32,7 +32,14 @@ pub fn report(cfg: &Config, r: &Reproduction) -> String {
             .find(|a| a.model == m)
             .map_or(f64::NAN, |a| a.improvement_reference_percent)
     };
+    let count = |m: u8| {
+        t.averages
+            .iter()
+            .find(|a| a.model == m)
+            .map_or(0, |a| a.designs)
+    };
     let (g1, g2, g3, a2, a3) = (g(1), g(2), g(3), avg(2), avg(3));
+    let (n2, n3) = (count(2), count(3));
     let mut s = String::new();
     let _ = writeln!(s, "# hemopt reproduction of \"Optimization of Hydraulic Engine Mounts through Simplified and Full Vehicle models\"\n");
     let _ = writeln!(
@@ -86,7 +93,7 @@ pub fn report(cfg: &Config, r: &Reproduction) -> String {
     );
     let _ = writeln!(
         s,
-        "| model No. 2, average of 5, in model No. 1 | {PAPER_MODEL2_AVG:.1} % | {a2:.2} % |"
+        "| model No. 2, average (paper: of 5; here of {n2}), in model No. 1 | {PAPER_MODEL2_AVG:.1} % | {a2:.2} % |"
     );
     let _ = writeln!(
         s,
@@ -94,7 +101,7 @@ pub fn report(cfg: &Config, r: &Reproduction) -> String {
     );
     let _ = writeln!(
         s,
-        "| model No. 3, average of 5, in model No. 1 | {PAPER_MODEL3_AVG:.1} % | {a3:.2} % |"
+        "| model No. 3, average (paper: of 5; here of {n3}), in model No. 1 | {PAPER_MODEL3_AVG:.1} % | {a3:.2} % |"
     );
     let _ = writeln!(
         s,
@@ -178,13 +185,29 @@ pub fn report(cfg: &Config, r: &Reproduction) -> String {
         s,
         "## Fig. 3: parameter study (model No. 1, steady-state peak driver-seat acceleration)\n"
     );
+    let (total, unsteady) = r
+        .curves
+        .iter()
+        .flat_map(|c| &c.points)
+        .fold((0, 0), |(t, u), p| (t + 1, u + usize::from(!p.steady)));
     let _ = writeln!(
         s,
-        "Ranking by influence (mean |peak(×2) − peak(×0.5)| / peak(×1) over the speed grid):\n"
+        "Ranking by influence (mean |peak(×2) − peak(×0.5)| / peak(×1) over the speeds at which the three runs reached steady state; {unsteady} of {total} plotted points did not within the time limit: they are marked in the plots and left out here):\n"
     );
-    let _ = writeln!(s, "| rank | parameter | influence |\n|---|---|---|");
+    let _ = writeln!(
+        s,
+        "| rank | parameter | influence | speeds used | speeds left out (unsteady) |\n|---|---|---|---|---|"
+    );
     for (k, i) in r.ranking.iter().enumerate() {
-        let _ = writeln!(s, "| {} | {} | {:.3} |", k + 1, i.parameter, i.influence);
+        let _ = writeln!(
+            s,
+            "| {} | {} | {:.3} | {} | {} |",
+            k + 1,
+            i.parameter,
+            i.influence,
+            i.speeds,
+            i.unsteady_speeds
+        );
     }
     for i in &r.infeasible {
         let _ = writeln!(

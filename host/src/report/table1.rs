@@ -40,8 +40,9 @@ pub fn markdown(t: &Table1) -> String {
     for a in &t.averages {
         let _ = writeln!(
             s,
-            "| {} | average | {}| {:.2} |",
+            "| {} | average of {} | {}| {:.2} |",
             a.model,
+            a.designs,
             "| ".repeat(n),
             a.improvement_reference_percent
         );
@@ -109,6 +110,7 @@ mod tests {
                 averages: vec![Average {
                     model: 2,
                     improvement_reference_percent: 80.0,
+                    designs: 1,
                 }],
                 baseline_objectives: [1.0; 3],
                 evaluations: [1; 3],

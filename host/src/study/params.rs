@@ -65,13 +65,18 @@ pub struct StudyCurve {
     pub points: Vec<SteadyPeak>,
 }
 
-/// Influence of one parameter: mean over the grid of |peak(×2) − peak(×0.5)| / peak(×1).
+/// Influence of one parameter: mean over the speeds of |peak(×2) − peak(×0.5)| /
+/// peak(×1), over the speeds at which all three runs reached steady state.
 #[derive(Debug, Clone, Serialize)]
 pub struct Influence {
     /// Parameter name.
     pub parameter: String,
     /// Mean relative change of the peak between ×0.5 and ×2.
     pub influence: f64,
+    /// Speeds it is the mean over.
+    pub speeds: usize,
+    /// Speeds left out: one of the runs there did not reach steady state.
+    pub unsteady_speeds: usize,
 }
 
 /// Settings of the parameter study.
@@ -179,24 +184,22 @@ pub fn parameter_study(cfg: &Config, s: &StudySettings) -> Result<StudyOutcome, 
             .iter()
             .filter(|(f, _)| *f != 1.0)
             .max_by(|a, b| a.0.total_cmp(&b.0));
-        let spread = |a: &[SteadyPeak], b: &[SteadyPeak]| {
-            a.iter()
-                .zip(b)
-                .zip(&base)
-                .map(|((x, y), z)| (y.peak - x.peak).abs() / z.peak.max(f64::MIN_POSITIVE))
-                .sum::<f64>()
-                / n.max(1) as f64
-        };
-        let influence = match (lo, hi) {
+        let spread = |a: &[SteadyPeak], b: &[SteadyPeak]| spread(a, b, &base);
+        let (influence, speeds, unsteady_speeds) = match (lo, hi) {
             (Some((fa, a)), Some((fb, b))) if fa != fb => spread(a, b),
             // One variation only: its distance from the baseline, doubled to
             // compare with a two-sided spread.
-            (Some((_, a)), _) => 2.0 * spread(a, &base),
-            _ => 0.0,
+            (Some((_, a)), _) => {
+                let (m, k, u) = spread(a, &base);
+                (2.0 * m, k, u)
+            }
+            _ => (0.0, 0, 0),
         };
         ranking.push(Influence {
             parameter: p.clone(),
             influence,
+            speeds,
+            unsteady_speeds,
         });
         for (f, pts) in by_factor {
             curves.push(StudyCurve {
@@ -206,7 +209,11 @@ pub fn parameter_study(cfg: &Config, s: &StudySettings) -> Result<StudyOutcome, 
             });
         }
     }
-    ranking.sort_by(|a, b| b.influence.total_cmp(&a.influence));
+    // Largest first; a parameter with no steady speed at all (NaN) last.
+    ranking.sort_by(|a, b| match (a.influence.is_nan(), b.influence.is_nan()) {
+        (false, false) => b.influence.total_cmp(&a.influence),
+        (x, y) => x.cmp(&y),
+    });
     Ok(StudyOutcome {
         curves,
         ranking,
@@ -214,9 +221,47 @@ pub fn parameter_study(cfg: &Config, s: &StudySettings) -> Result<StudyOutcome, 
     })
 }
 
+/// `(mean, speeds used, speeds left out)` of `|b − a| / base` over the speeds at
+/// which all three runs reached steady state: an unsettled peak is not a
+/// steady-state one.
+fn spread(a: &[SteadyPeak], b: &[SteadyPeak], base: &[SteadyPeak]) -> (f64, usize, usize) {
+    let used: Vec<f64> = a
+        .iter()
+        .zip(b)
+        .zip(base)
+        .filter(|((x, y), z)| x.steady && y.steady && z.steady)
+        .map(|((x, y), z)| (y.peak - x.peak).abs() / z.peak.max(f64::MIN_POSITIVE))
+        .collect();
+    let k = used.len();
+    let mean = if k == 0 {
+        f64::NAN
+    } else {
+        used.iter().sum::<f64>() / k as f64
+    };
+    (mean, k, base.len().saturating_sub(k))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_spread_leaves_out_speeds_with_an_unsteady_run() {
+        let pt = |peak: f64, steady: bool| SteadyPeak {
+            rpm: 1000.0,
+            peak,
+            revolutions: 10,
+            steady,
+        };
+        let base = [pt(1.0, true), pt(2.0, true), pt(4.0, false)];
+        let lo = [pt(0.5, true), pt(1.0, false), pt(1.0, true)];
+        let hi = [pt(1.5, true), pt(3.0, true), pt(9.0, true)];
+        // Only the first speed has three steady runs: |1.5 − 0.5| / 1.
+        assert_eq!(spread(&lo, &hi, &base), (1.0, 1, 2));
+        let none = [pt(1.0, false); 3];
+        let (m, k, u) = spread(&none, &hi, &base);
+        assert!(m.is_nan() && k == 0 && u == 3);
+    }
 
     #[test]
     fn rubber_parameters_scale_every_mount_of_the_vehicle_too() {
