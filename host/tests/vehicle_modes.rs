@@ -6,7 +6,7 @@
 use hemopt::models::ModelKind;
 use hemopt::modes::{modes, static_deflection, FluidTreatment, Mode};
 use hemopt::vehicle::config::VehicleConfig;
-use hemopt_core::hem::{HemParams, HemRaw};
+use hemopt_core::hem::{DesignRatios, HemParams, HemRaw};
 
 fn hem() -> HemParams<f64> {
     HemParams::new(HemRaw::baseline()).unwrap()
@@ -138,4 +138,44 @@ fn modes_serialize_to_the_json_contract() {
     assert!(first["frequency_hz"].is_f64());
     assert!(first["description"].is_string());
     assert_eq!(first.as_object().unwrap().len(), 2);
+}
+
+#[test]
+fn the_static_check_is_linear_in_the_rubber_and_the_torque() {
+    use hemopt::modes::static_check;
+    let mut cfg = VehicleConfig::default();
+    cfg.static_check.drive_torque_n_m = 500.0;
+    let base = static_check(&cfg, &DesignRatios::baseline(), 9.81).unwrap();
+    assert_eq!(base.cases.len(), 3);
+    // Half the rubber: every deflection doubles (the structure is linear).
+    let soft = static_check(
+        &cfg,
+        &DesignRatios::new([0.5, 1.0, 1.0, 1.0, 1.0]).unwrap(),
+        9.81,
+    )
+    .unwrap();
+    for (a, b) in base.cases.iter().zip(&soft.cases) {
+        for (x, y) in a.mount_deflection_mm.iter().zip(&b.mount_deflection_mm) {
+            assert!((y - 2.0 * x).abs() <= 1e-9 * y, "{x} → {y}");
+        }
+    }
+    // The two senses of the torque average to the weight alone.
+    let (w, p, m) = (
+        &base.cases[0].engine,
+        &base.cases[1].engine,
+        &base.cases[2].engine,
+    );
+    for k in 0..6 {
+        assert!((0.5 * (p[k] + m[k]) - w[k]).abs() <= 1e-12 + 1e-9 * w[k].abs());
+    }
+    // The weight case is the static deflection under gravity.
+    let s = static_deflection(&cfg, 9.81).unwrap();
+    assert_eq!(s.engine, base.cases[0].engine);
+    // Feasibility follows the limit.
+    cfg.static_check.travel_limit_mm = 0.5 * base.max_deflection_mm;
+    assert!(
+        !static_check(&cfg, &DesignRatios::baseline(), 9.81)
+            .unwrap()
+            .feasible
+    );
 }

@@ -68,6 +68,8 @@ pub fn run(ctx: &Ctx, a: &ObjectiveArgs) -> Result<(), HemoptError> {
     check_baseline(kind.number(), e0.objective)?;
     let imp = improvement_percent(e0.objective, e.objective);
     let vars = crate::design::describe(cfg, kind, &space, &design.ratios());
+    let statics =
+        crate::modes::statics::check_model(cfg, kind, &design).map_err(HemoptError::Vehicle)?;
     let unit = kind.objective_unit();
     if ctx.json {
         emit_json(&json!({
@@ -76,6 +78,7 @@ pub fn run(ctx: &Ctx, a: &ObjectiveArgs) -> Result<(), HemoptError> {
             "design": vars,
             "objective": e.objective,
             "objective_unit": unit,
+            "static_check": statics,
             "baseline_objective": e0.objective,
             "improvement_percent": imp,
             "signal": kind.objective_signal(),
@@ -92,6 +95,9 @@ pub fn run(ctx: &Ctx, a: &ObjectiveArgs) -> Result<(), HemoptError> {
             kind.objective_signal()
         );
         s.push_str(&crate::report::design::text(&vars));
+        if let Some(c) = &statics {
+            s.push_str(&crate::report::design::static_line(c));
+        }
         let _ = writeln!(
             s,
             "objective (band-limited mean square) = {:.6e} {unit}",

@@ -54,6 +54,9 @@ pub fn run(ctx: &Ctx, a: &OptimizeArgs) -> Result<(), HemoptError> {
     check_baseline(r.model, r.baseline_objective)?;
     let unit = kind.objective_unit();
     let vars = crate::design::describe(cfg, kind, &space, &r.global.ratios);
+    let statics =
+        crate::modes::statics::check_model(cfg, kind, &space.point("design", &r.global.ratios)?)
+            .map_err(HemoptError::Vehicle)?;
     if ctx.json {
         let mut v = serde_json::to_value(&r).map_err(|e| HemoptError::Output {
             path: "standard output".into(),
@@ -61,6 +64,7 @@ pub fn run(ctx: &Ctx, a: &OptimizeArgs) -> Result<(), HemoptError> {
         })?;
         if let Some(o) = v.as_object_mut() {
             o.insert("objective_unit".into(), unit.into());
+            o.insert("static_check".into(), serde_json::json!(statics));
             o.insert(
                 "bound_notes".into(),
                 crate::design::bound_notes(&vars).into(),
@@ -82,6 +86,9 @@ pub fn run(ctx: &Ctx, a: &OptimizeArgs) -> Result<(), HemoptError> {
             r.global.improvement_percent
         );
         s.push_str(&crate::report::design::text(&vars));
+        if let Some(c) = &statics {
+            s.push_str(&crate::report::design::static_line(c));
+        }
         for (k, l) in r.local_optima.iter().enumerate() {
             let _ = writeln!(
                 s,

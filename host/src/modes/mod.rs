@@ -18,14 +18,17 @@
 
 pub mod campbell;
 pub mod damped;
+pub mod statics;
+
+pub use statics::{static_check, static_deflection, StaticCheck, StaticDeflection};
 
 use hemopt_core::hem::{Design, DesignRatios, HemParams};
-use hemopt_core::linalg::{lu_factor, lu_solve};
+
 use serde::Serialize;
 
 use crate::models::ModelKind;
 use crate::vehicle::config::VehicleConfig;
-use crate::vehicle::structure::{RubberScale, Structure};
+use crate::vehicle::structure::Structure;
 use crate::vehicle::VehicleError;
 
 /// How the mount fluid enters the linear model.
@@ -270,44 +273,4 @@ fn jacobi(mut a: Vec<f64>, n: usize) -> (Vec<f64>, Vec<f64>) {
         }
     }
     ((0..n).map(|i| a[i * n + i]).collect(), v)
-}
-
-/// Static deflection of model No. 2 under gravity, rubber only.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct StaticDeflection {
-    /// Engine displacement `[x, y, z, θx, θy, θz]`, paper frame (m, rad).
-    pub engine: [f64; 6],
-    /// Vertical load carried by each mount (N, positive in compression).
-    pub mount_loads_n: [f64; 3],
-}
-
-/// Static deflection of the engine on its three mounts to the ground (rubber
-/// only; the fluid carries no static load) under gravity `g` (m/s²).
-pub fn static_deflection(cfg: &VehicleConfig, g: f64) -> Result<StaticDeflection, VehicleError> {
-    let st = Structure::powertrain(&cfg.powertrain, RubberScale::ONE)?;
-    let n = st.n;
-    let mut kk = [[0.0; 6]; 6];
-    for (i, row) in kk.iter_mut().enumerate() {
-        for (j, e) in row.iter_mut().enumerate() {
-            *e = st.stiffness[i * n + j];
-        }
-    }
-    let mut rhs = [0.0; 6];
-    rhs[0] = -cfg.powertrain.mass_kg * g;
-    let mut piv = [0usize; 6];
-    if !lu_factor(&mut kk, &mut piv) {
-        return Err(VehicleError::NotPositiveDefinite {
-            what: "mount stiffness matrix",
-        });
-    }
-    lu_solve(&kk, &piv, &mut rhs);
-    let mut loads = [0.0; 3];
-    for (i, l) in st.links.iter().enumerate().take(3) {
-        let d: f64 = (0..n).map(|j| l.d_map[j] * rhs[j]).sum();
-        loads[i] = -l.k[0] * d;
-    }
-    Ok(StaticDeflection {
-        engine: rhs,
-        mount_loads_n: loads,
-    })
 }

@@ -22,6 +22,27 @@ pub fn text(vars: &[DesignVariable]) -> String {
     s
 }
 
+/// `static check: largest mount deflection 3.1 mm (mount 1; limit 8 mm): within
+/// the travel` — or `beyond the travel: the engine would sit on its snubbers`.
+pub fn static_line(c: &crate::modes::StaticCheck) -> String {
+    format!(
+        "static check ({}): largest mount deflection {:.2} mm (mount {}; limit {} mm): {}\n",
+        if c.cases.len() > 1 {
+            "weight and ± drive torque"
+        } else {
+            "weight"
+        },
+        c.max_deflection_mm,
+        c.worst_mount,
+        c.travel_limit_mm,
+        if c.feasible {
+            "within the travel"
+        } else {
+            "beyond the travel: the engine would sit on its snubbers"
+        }
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

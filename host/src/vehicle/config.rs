@@ -60,6 +60,33 @@ pub struct VehicleConfig {
     pub body: BodyConfig,
     /// Suspensions, wheels and tyres.
     pub suspension: SuspensionConfig,
+    /// The static loads a design must carry within its mounts' travel.
+    pub static_check: StaticCheckConfig,
+}
+
+/// The static check of a design: the engine's weight with the drive-torque
+/// reaction in either sense, each mount's deflection within the travel before
+/// its snubbers. Estimates (`docs/parameters.md`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields, default)]
+pub struct StaticCheckConfig {
+    /// Drive-torque reaction about the crank axis (N·m), checked in both senses:
+    /// engine torque × overall first-gear ratio at full load is 150–200 N·m ×
+    /// 12–15 for a 1.6–2.0 L engine. 0 (the default) checks the weight alone:
+    /// the baseline's linear rubber, without the progressive snubbers that carry
+    /// such a torque, deflects its torque strut 32 mm under 2.5 kN·m.
+    pub drive_torque_n_m: f64,
+    /// Largest deflection of a mount (mm) before its snubbers.
+    pub travel_limit_mm: f64,
+}
+
+impl Default for StaticCheckConfig {
+    fn default() -> Self {
+        StaticCheckConfig {
+            drive_torque_n_m: 0.0,
+            travel_limit_mm: 8.0,
+        }
+    }
 }
 
 /// The engine as a rigid body on three mounts.
@@ -425,6 +452,20 @@ impl VehicleConfig {
     /// Check every field; the error names the field and its range.
     pub fn validate(&self) -> Result<(), VehicleError> {
         self.powertrain.validate()?;
+        let t = self.static_check.drive_torque_n_m;
+        if !t.is_finite() || !(0.0..=1e5).contains(&t) {
+            return Err(config_err(
+                "static_check.drive_torque_n_m".into(),
+                t,
+                "[0, 1e5] N·m",
+            ));
+        }
+        check_positive(
+            "static_check.travel_limit_mm",
+            self.static_check.travel_limit_mm,
+            1e3,
+            "mm",
+        )?;
         let b = &self.body;
         check_positive("body.mass_kg", b.mass_kg, 1e12, "kg")?;
         check_positive(
