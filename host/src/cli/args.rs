@@ -12,20 +12,20 @@ pub fn input(field: &str, message: impl Into<String>) -> HemoptError {
     }
 }
 
+/// The refusal of `v` outside `open lo, hi]`, each number as written.
+fn out_of_range(field: &str, v: String, open: char, lo: String, hi: String) -> HemoptError {
+    input(
+        field,
+        format!("{v} is out of range: allowed {open}{lo}, {hi}]"),
+    )
+}
+
 /// `v` in `(lo, hi]`, finite.
 pub fn open_closed(field: &str, v: f64, lo: f64, hi: f64) -> Result<f64, HemoptError> {
     if v.is_finite() && v > lo && v <= hi {
         Ok(v)
     } else {
-        Err(input(
-            field,
-            format!(
-                "{} is out of range: allowed ({}, {}]",
-                num(v),
-                bound(lo),
-                bound(hi)
-            ),
-        ))
+        Err(out_of_range(field, num(v), '(', bound(lo), bound(hi)))
     }
 }
 
@@ -34,15 +34,7 @@ pub fn closed(field: &str, v: f64, lo: f64, hi: f64) -> Result<f64, HemoptError>
     if v.is_finite() && v >= lo && v <= hi {
         Ok(v)
     } else {
-        Err(input(
-            field,
-            format!(
-                "{} is out of range: allowed [{}, {}]",
-                num(v),
-                bound(lo),
-                bound(hi)
-            ),
-        ))
+        Err(out_of_range(field, num(v), '[', bound(lo), bound(hi)))
     }
 }
 
@@ -51,14 +43,12 @@ pub fn count_in(field: &str, v: u64, lo: u64, hi: u64) -> Result<u64, HemoptErro
     if (lo..=hi).contains(&v) {
         Ok(v)
     } else {
-        Err(input(
+        Err(out_of_range(
             field,
-            format!(
-                "{} is out of range: allowed [{}, {}]",
-                num(v as f64),
-                num(lo as f64),
-                num(hi as f64)
-            ),
+            num(v as f64),
+            '[',
+            num(lo as f64),
+            num(hi as f64),
         ))
     }
 }
