@@ -5,9 +5,10 @@
 
 use serde::Serialize;
 
-use crate::config::{Config, DesignSpace, HemConfig, VEHICLE_UNUSED_HEM_KEYS};
+use crate::config::{Config, DesignSpace, HemConfig};
 use crate::error::{bound, HemoptError};
 use crate::models::ModelKind;
+use crate::vehicle::config::VEHICLE_RUBBER_KEYS;
 
 /// A ratio within this relative distance of a bound counts as on it (DTS's
 /// final steps are far below it).
@@ -60,8 +61,7 @@ pub fn describe(
             let spec = v.spec;
             // In models No. 1 and 2 the K_r and C_r ratios scale each mount's
             // rubber per direction: no single value.
-            let per_mount =
-                VEHICLE_UNUSED_HEM_KEYS.contains(&spec.name) && kind != ModelKind::Single;
+            let per_mount = VEHICLE_RUBBER_KEYS.contains(&spec.name) && kind != ModelKind::Single;
             let at_bound = if ratio <= v.lower * (1.0 + ON_BOUND) {
                 Some(Bound::Lower)
             } else if ratio >= v.upper * (1.0 - ON_BOUND) {
@@ -110,7 +110,7 @@ pub fn check_applies(cfg: &Config, kind: ModelKind) -> Result<(), HemoptError> {
         return Ok(());
     }
     let default = HemConfig::default();
-    for key in VEHICLE_UNUSED_HEM_KEYS {
+    for key in VEHICLE_RUBBER_KEYS {
         if cfg.hem.get(key) != default.get(key) {
             return Err(HemoptError::Input {
                 field: format!("hem.{key}"),

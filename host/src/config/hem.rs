@@ -8,6 +8,8 @@ use hemopt_core::hem::{
 use hemopt_core::ParamError;
 use serde::{Deserialize, Serialize};
 
+use crate::vehicle::config::VEHICLE_RUBBER_KEYS;
+
 /// The decoupler model, as named in the configuration.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "lowercase")]
@@ -175,11 +177,7 @@ pub fn range_text(p: &HemParamSpec) -> String {
     format!("{open}{}, {}]", engineering(p.min), engineering(p.max))
 }
 
-/// The `[hem]` keys models No. 1 and 2 do not use: their mounts' rubber is set
-/// per mount and direction in `[[vehicle.powertrain.mounts]]`.
-pub const VEHICLE_UNUSED_HEM_KEYS: [&str; 2] = ["k_r", "c_r"];
-
-/// What a key of [`VEHICLE_UNUSED_HEM_KEYS`] says of where it applies.
+/// What a key of [`VEHICLE_RUBBER_KEYS`] says of where it applies.
 const RUBBER_NOTE: &str = "model No. 3 and dynstiff only: models No. 1 and 2 take their rubber from [[vehicle.powertrain.mounts]]";
 
 /// The `[hem]` parameters as the Markdown table of `docs/parameters.md`: key,
@@ -189,7 +187,7 @@ pub fn markdown_table() -> String {
         "| key | symbol | default | unit | allowed | meaning | source |\n|---|---|---|---|---|---|---|\n",
     );
     for p in &HEM_PARAMETERS {
-        let note = if VEHICLE_UNUSED_HEM_KEYS.contains(&p.name) {
+        let note = if VEHICLE_RUBBER_KEYS.contains(&p.name) {
             format!(" ({RUBBER_NOTE})")
         } else {
             String::new()
@@ -214,7 +212,7 @@ impl HemConfig {
     pub fn to_commented_toml(&self) -> String {
         let mut out = String::from("[hem]\n");
         for (p, v) in HEM_PARAMETERS.iter().zip(self.values) {
-            let note = if VEHICLE_UNUSED_HEM_KEYS.contains(&p.name) {
+            let note = if VEHICLE_RUBBER_KEYS.contains(&p.name) {
                 format!("\n#   ({RUBBER_NOTE})")
             } else {
                 String::new()

@@ -24,7 +24,7 @@ pub mod design;
 pub mod hem;
 
 pub use design::{DesignConfig, DesignPoint, DesignSpace};
-pub use hem::{DecouplerKind, HemConfig, VEHICLE_UNUSED_HEM_KEYS};
+pub use hem::{DecouplerKind, HemConfig};
 
 /// Model No. 3 (seed Section IV.B).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]

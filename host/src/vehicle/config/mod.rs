@@ -150,7 +150,7 @@ impl MountConfig {
         for (key, &value) in &self.hem {
             let field = format!("powertrain.mounts[{i}].hem.{key}");
             let Some((index, spec)) =
-                hem_parameter(key).filter(|(_, s)| !VEHICLE_RUBBER.contains(&s.name))
+                hem_parameter(key).filter(|(_, s)| !VEHICLE_RUBBER_KEYS.contains(&s.name))
             else {
                 return Err(config_err(
                     field,
@@ -185,9 +185,10 @@ impl MountConfig {
     }
 }
 
-/// The `[hem]` keys a vehicle mount's `hem` cannot take: its rubber is per
-/// direction.
-const VEHICLE_RUBBER: [&str; 2] = ["k_r", "c_r"];
+/// The `[hem]` keys of the rubber, which models No. 1 and 2 take per mount and
+/// direction instead (`stiffness_n_per_m`, `damping_n_s_per_m`): neither the
+/// shared `[hem]` values nor a mount's own `hem` may set them there.
+pub const VEHICLE_RUBBER_KEYS: [&str; 2] = ["k_r", "c_r"];
 
 impl Default for PowertrainConfig {
     /// Baseline §3.1 (NVHteam HEM study set) with three HEMs: rubber of mount 1 from
