@@ -26,31 +26,40 @@ pub struct StaticDeflection {
     pub mount_loads_n: [f64; 3],
 }
 
-/// The engine's displacement under the generalized load `load` (paper frame:
-/// forces in N, moments in N·m) with the rubber scaled by `rubber`; with the
-/// structure it came from.
-fn solve(
-    cfg: &VehicleConfig,
-    rubber: RubberScale,
-    load: [f64; 6],
-) -> Result<([f64; 6], Structure), VehicleError> {
-    let st = Structure::powertrain(&cfg.powertrain, rubber)?;
-    let n = st.n;
-    let mut kk = [[0.0; 6]; 6];
-    for (i, row) in kk.iter_mut().enumerate() {
-        for (j, e) in row.iter_mut().enumerate() {
-            *e = st.stiffness.get(i * n + j).copied().unwrap_or(0.0);
+/// The engine on its mounts to the ground, its 6×6 stiffness factored once for
+/// every load case.
+struct Statics {
+    st: Structure,
+    lu: [[f64; 6]; 6],
+    piv: [usize; 6],
+}
+
+impl Statics {
+    /// Model No. 2's structure with the rubber scaled by `rubber`, factored.
+    fn new(cfg: &VehicleConfig, rubber: RubberScale) -> Result<Self, VehicleError> {
+        let st = Structure::powertrain(&cfg.powertrain, rubber)?;
+        let n = st.n;
+        let mut lu = [[0.0; 6]; 6];
+        for (i, row) in lu.iter_mut().enumerate() {
+            for (j, e) in row.iter_mut().enumerate() {
+                *e = st.stiffness.get(i * n + j).copied().unwrap_or(0.0);
+            }
         }
+        let mut piv = [0usize; 6];
+        if !lu_factor(&mut lu, &mut piv) {
+            return Err(VehicleError::NotPositiveDefinite {
+                what: "mount stiffness matrix",
+            });
+        }
+        Ok(Statics { st, lu, piv })
     }
-    let mut q = load;
-    let mut piv = [0usize; 6];
-    if !lu_factor(&mut kk, &mut piv) {
-        return Err(VehicleError::NotPositiveDefinite {
-            what: "mount stiffness matrix",
-        });
+    /// The engine's displacement under the generalized load `load` (paper frame:
+    /// forces in N, moments in N·m).
+    fn solve(&self, load: [f64; 6]) -> [f64; 6] {
+        let mut q = load;
+        lu_solve(&self.lu, &self.piv, &mut q);
+        q
     }
-    lu_solve(&kk, &piv, &mut q);
-    Ok((q, st))
 }
 
 /// Static deflection of the engine on its three mounts to the ground (rubber
@@ -58,9 +67,10 @@ fn solve(
 pub fn static_deflection(cfg: &VehicleConfig, g: f64) -> Result<StaticDeflection, VehicleError> {
     let mut load = [0.0; 6];
     load[0] = -cfg.powertrain.mass_kg * g;
-    let (q, st) = solve(cfg, RubberScale::ONE, load)?;
+    let statics = Statics::new(cfg, RubberScale::ONE)?;
+    let q = statics.solve(load);
     let mut loads = [0.0; 3];
-    for (slot, l) in loads.iter_mut().zip(&st.links) {
+    for (slot, l) in loads.iter_mut().zip(&statics.st.links) {
         let d: f64 = l.d_map.iter().zip(&q).map(|(a, b)| a * b).sum();
         *slot = -l.k[0] * d;
     }
@@ -103,7 +113,8 @@ pub fn static_check(
     design: &(impl Design<f64> + ?Sized),
     g: f64,
 ) -> Result<StaticCheck, VehicleError> {
-    let rubber = RubberScale::of(design);
+    let statics = Statics::new(cfg, RubberScale::of(design))?;
+    let (st, n) = (&statics.st, statics.st.n);
     let weight = -cfg.powertrain.mass_kg * g;
     // The drive-torque reaction about the crank axis, NVHteam y.
     let torque = nvh_to_paper([0.0, cfg.static_check.drive_torque_n_m, 0.0]);
@@ -126,8 +137,7 @@ pub fn static_check(
             sign * torque[1],
             sign * torque[2],
         ];
-        let (q, st) = solve(cfg, rubber, f)?;
-        let n = st.n;
+        let q = statics.solve(f);
         let mut defl = [0.0; 3];
         for (slot, l) in defl.iter_mut().zip(&st.links) {
             let d: Vec<f64> = (0..3)
