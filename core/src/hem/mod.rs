@@ -13,16 +13,19 @@
 //! is the classical inertia-track-and-decoupler mount.
 //!
 //! Files: this one holds the state, the validated parameters and eqs. (1)–(9) with
-//! their partial derivatives; `params.rs` the raw parameters, their baseline and
+//! their partial derivatives; `block.rs` the mount's block of a Rosenbrock matrix,
+//! solved along its sparsity; `params.rs` the raw parameters, their baseline and
 //! their validation; `design.rs` the paper's design ratios; `shaker.rs` the mount on
 //! a test rig.
 
 use crate::real::Real;
 
+mod block;
 mod design;
 mod params;
 mod shaker;
 
+pub use block::FluidBlock;
 pub use design::{
     Design, DesignRatios, DESIGN_INDICES, DESIGN_NAMES, N_DESIGN, RATIO_MAX, RATIO_MIN,
 };

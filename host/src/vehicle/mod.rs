@@ -9,7 +9,8 @@
 //! - [`structure`]: the linear mechanical part (mass, stiffness, damping, mount
 //!   geometry), built from the configuration;
 //! - [`dynamics`]: the first-order system both models share, and its outputs;
-//! - [`solve`]: its analytic Jacobian and the structured Rosenbrock solve;
+//! - [`solve`]: its analytic Jacobian and the structured Rosenbrock solve, with
+//!   `schur.rs` the mechanical complement's factorization (leaf coordinates first);
 //! - [`frame`], [`algebra`], [`error`]: the two frames, small dense helpers, the
 //!   error type.
 //!
@@ -47,6 +48,7 @@ pub mod error;
 pub mod frame;
 pub mod full;
 pub mod powertrain;
+mod schur;
 pub mod solve;
 pub mod structure;
 

@@ -6,12 +6,14 @@
 //! Instead of a dense LU of all 33 or 47 states:
 //!
 //! - `q`-rows: `x_q = b_q + γ x_v`;
-//! - fluid rows of mount `i`: `(I − γ ∂ṡ/∂s) x_s = b_s + γ (∂ṡ/∂ẋ_e)(w_i·x_v)`, a 7×7
-//!   solve;
+//! - fluid rows of mount `i`: `(I − γ ∂ṡ/∂s) x_s = b_s + γ (∂ṡ/∂ẋ_e)(w_i·x_v)`,
+//!   solved along the mount's sparsity by the core's `FluidBlock`;
 //! - `v`-rows: the Schur complement
 //!   `(I − γ J_vv − γ² A_q − γ² Σ_i u_i w_iᵀ) x_v = b_v + γ A_q b_q + γ Σ_i G_i z_i`,
-//!   a 13×13 (or 6×6) solve, with `u_i = G_i (I − γ ∂ṡ/∂s)⁻¹ ∂ṡ/∂ẋ_e` and
-//!   `G_i = ∂v̇/∂s_i` of rank two (the fluid acts only through `F_u` and `F_T`).
+//!   with `u_i = G_i (I − γ ∂ṡ/∂s)⁻¹ ∂ṡ/∂ẋ_e` and `G_i = ∂v̇/∂s_i` of rank two (the
+//!   fluid acts only through `F_u` and `F_T`): a dense 8×8 (model No. 1) or 5×5
+//!   (No. 2) solve after the coordinates no mount acts on are eliminated
+//!   (`schur.rs`).
 //!
 //! `∂f/∂t` is exact: only the excitation depends on time.
 
@@ -19,16 +21,13 @@
 #![allow(clippy::needless_range_loop)]
 
 use hemopt_core::error::OdeError;
-use hemopt_core::hem::{FluidPartials, HEM_STATES};
-use hemopt_core::linalg::{lu_factor, lu_factor_leading, lu_solve, lu_solve_leading};
+use hemopt_core::hem::{FluidBlock, FluidPartials, HEM_STATES};
 use hemopt_core::ode::{LinearSolve, Rosenbrock, RosenbrockMethod, StepMode, System, Tolerances};
 
 use super::algebra::{dot, mat3_vec, skew};
 use super::dynamics::Dynamics;
+use super::schur::{Partition, SchurFactor, MAX_DOF};
 use super::MOUNTS;
-
-/// Largest number of mechanical degrees of freedom (model No. 1).
-const MAX_DOF: usize = 13;
 
 /// A model built on [`Dynamics`]: what the structured solve needs of it.
 pub trait VehicleSystem {
@@ -148,11 +147,11 @@ pub struct VehicleSolve {
     gamma: f64,
     gyro: [[f64; 3]; 3],
     blocks: FluidBlocks,
-    b_lu: [[[f64; HEM_STATES]; HEM_STATES]; MOUNTS],
-    b_piv: [[usize; HEM_STATES]; MOUNTS],
+    b: [FluidBlock<f64>; MOUNTS],
     c: [[f64; HEM_STATES]; MOUNTS],
-    mv_lu: [[f64; MAX_DOF]; MAX_DOF],
-    mv_piv: [usize; MAX_DOF],
+    /// The model's leaves, found at the first factorization after a restart.
+    part: Option<Partition>,
+    mv: SchurFactor,
 }
 
 impl<M: VehicleSystem + System<f64, N>, const N: usize> LinearSolve<f64, N, M> for VehicleSolve {
@@ -168,6 +167,10 @@ impl<M: VehicleSystem + System<f64, N>, const N: usize> LinearSolve<f64, N, M> f
         self.blocks = d.fluid_blocks(y);
         d.time_derivative(t, dfdt);
         Ok(())
+    }
+
+    fn restart(&mut self) {
+        self.part = None;
     }
 
     fn factor(&mut self, sys: &M, gamma: f64) -> bool {
@@ -195,17 +198,11 @@ impl<M: VehicleSystem + System<f64, N>, const N: usize> LinearSolve<f64, N, M> f
                 continue;
             }
             let fj = &self.blocks.partials[i];
-            let mut b = [[0.0; HEM_STATES]; HEM_STATES];
-            for k in 0..HEM_STATES {
-                for j in 0..HEM_STATES {
-                    b[k][j] = if k == j { 1.0 } else { 0.0 } - gamma * fj.ds_ds[k][j];
-                }
-            }
-            if !lu_factor(&mut b, &mut self.b_piv[i]) {
+            let Some(b) = FluidBlock::factor(&fj.ds_ds, gamma) else {
                 return false;
-            }
+            };
             let mut c = fj.ds_dv;
-            lu_solve(&b, &self.b_piv[i], &mut c);
+            b.solve(&mut c);
             let cu = dot(&fj.upper, &c);
             let ct = dot(&fj.transmitted, &c);
             let fl = &d.fl[i];
@@ -217,14 +214,11 @@ impl<M: VehicleSystem + System<f64, N>, const N: usize> LinearSolve<f64, N, M> f
                     }
                 }
             }
-            self.b_lu[i] = b;
+            self.b[i] = b;
             self.c[i] = c;
         }
-        if !lu_factor_leading(&mut mv, &mut self.mv_piv, n) {
-            return false;
-        }
-        self.mv_lu = mv;
-        true
+        let part = *self.part.get_or_insert_with(|| Partition::of(d));
+        self.mv.factor(part, &mv)
     }
 
     fn solve(&self, sys: &M, b: &mut [f64; N]) {
@@ -242,7 +236,7 @@ impl<M: VehicleSystem + System<f64, N>, const N: usize> LinearSolve<f64, N, M> f
             }
             let o = 2 * n + i * HEM_STATES;
             z[i].copy_from_slice(&b[o..o + HEM_STATES]);
-            lu_solve(&self.b_lu[i], &self.b_piv[i], &mut z[i]);
+            self.b[i].solve(&mut z[i]);
             let fj = &self.blocks.partials[i];
             let zu = dot(&fj.upper, &z[i]);
             let zt = dot(&fj.transmitted, &z[i]);
@@ -251,7 +245,7 @@ impl<M: VehicleSystem + System<f64, N>, const N: usize> LinearSolve<f64, N, M> f
                 rv[r] += gamma * (fl.g_upper[r] * zu + fl.g_base[r] * zt);
             }
         }
-        lu_solve_leading(&self.mv_lu, &self.mv_piv, &mut rv, n);
+        self.mv.solve(&mut rv);
         b[n..2 * n].copy_from_slice(&rv[..n]);
         for (br, vr) in b[..n].iter_mut().zip(&rv) {
             *br += gamma * vr;
