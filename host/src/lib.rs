@@ -25,8 +25,9 @@
 //!   (fluid included) and their Campbell diagram;
 //! - [`fit`]: mount parameters fitted to measured dynamic stiffness (the mount
 //!   on the shaker as the forward model);
-//! - [`dts_driver`], [`dtsbench`]: the core's DTS driven in parallel batches; DTS on
-//!   the classical test functions;
+//! - [`dts_driver`], [`constrained`], [`dtsbench`]: the core's DTS driven in
+//!   parallel batches; constraints as feasibility first; DTS on the classical test
+//!   functions;
 //! - [`study`], [`reproduce`]: the paper's parameter study, optimizations, Table I
 //!   and Fig. 4 (computation only);
 //! - [`plot`], [`report`]: SVG plots; Markdown/CSV/JSON rendering of every document;
@@ -37,6 +38,7 @@
 
 pub mod cli;
 pub mod config;
+pub mod constrained;
 pub mod design;
 pub mod dts_driver;
 pub mod dtsbench;
