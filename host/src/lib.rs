@@ -25,9 +25,9 @@
 //!   (fluid included) and their Campbell diagram;
 //! - [`fit`]: mount parameters fitted to measured dynamic stiffness (the mount
 //!   on the shaker as the forward model);
-//! - [`dts_driver`], [`constrained`], [`dtsbench`]: the core's DTS driven in
-//!   parallel batches; constraints as feasibility first; DTS on the classical test
-//!   functions;
+//! - [`dts_driver`], [`constrained`], [`pareto`], [`dtsbench`]: the core's DTS
+//!   driven in parallel batches; constraints as feasibility first; Pareto fronts,
+//!   their knee and ε-constraint levels; DTS on the classical test functions;
 //! - [`study`], [`reproduce`]: the paper's parameter study, optimizations, Table I
 //!   and Fig. 4 (computation only);
 //! - [`plot`], [`report`]: SVG plots; Markdown/CSV/JSON rendering of every document;
@@ -49,6 +49,7 @@ pub mod fit;
 pub mod models;
 pub mod modes;
 pub mod output;
+pub mod pareto;
 pub mod plot;
 pub mod progress;
 pub mod report;
