@@ -1,5 +1,6 @@
 //! Ride comfort after ISO 2631-1 (1997): the frequency weighting `W_k` of seated
-//! vertical acceleration, as a streaming filter ([`WkWeighting`]).
+//! vertical acceleration, as a streaming filter ([`WkWeighting`]), and the
+//! standard's measure, the weighted RMS over an exposure ([`WeightedRms`]).
 //!
 //! `W_k` is the product of four analog sections (the standard's Annex A and
 //! Table 3 values, `docs/model.md` §4):
@@ -18,7 +19,7 @@
 //! ([`Biquad::bilinear`]); no buffer, one multiply-add chain per sample.
 
 use crate::error::ParamError;
-use crate::objective::Biquad;
+use crate::objective::{Biquad, WindowStats};
 use crate::real::Real;
 
 /// `f1`, the band limit's high-pass corner (Hz).
@@ -103,5 +104,40 @@ impl<R: Real> WkWeighting<R> {
     /// The filter's gain at `f` (Hz) for its sample rate `fs` (Hz).
     pub fn gain(&self, f: R, fs: R) -> R {
         self.sections.iter().fold(R::ONE, |g, s| g * s.gain(f, fs))
+    }
+}
+
+/// The `W_k`-weighted RMS of a seated vertical acceleration over a window
+/// (ISO 2631-1, 6.4.2: `a_w = [(1/T) ∫ a_w(t)² dt]^½`): each sample is weighted
+/// as it comes ([`WkWeighting`], from rest at `t = 0`) and averaged from
+/// `t_start` on.
+#[derive(Debug, Clone, Copy)]
+pub struct WeightedRms<R: Real> {
+    filter: WkWeighting<R>,
+    stats: WindowStats<R>,
+}
+
+impl<R: Real> WeightedRms<R> {
+    /// Samples at `fs` (Hz, at least [`WK_MIN_SAMPLE_RATE_HZ`]), averaged from
+    /// `t_start` (s).
+    pub fn new(fs: R, t_start: R) -> Result<Self, ParamError> {
+        Ok(WeightedRms {
+            filter: WkWeighting::new(fs)?,
+            stats: WindowStats::new(t_start),
+        })
+    }
+    /// Take the acceleration `x` at time `t`; returns the weighted value.
+    pub fn push(&mut self, t: R, x: R) -> R {
+        let y = self.filter.push(x);
+        self.stats.push(t, y);
+        y
+    }
+    /// The weighted RMS so far (the unit of the acceleration).
+    pub fn rms(&self) -> R {
+        self.stats.rms()
+    }
+    /// The largest weighted magnitude in the window.
+    pub fn peak(&self) -> R {
+        self.stats.peak()
     }
 }

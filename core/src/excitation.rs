@@ -16,6 +16,23 @@ pub fn rpm_to_rad_s<R: Real>(rpm: R) -> R {
     rpm * R::of(2.0 * core::f64::consts::PI / 60.0)
 }
 
+/// The `sin²` fade-in `g(t) = sin²(π t / (2 T))` for `0 < t < T` (0 before, 1
+/// from `T` on) and its rate `dg/dt` (1/s): the forcing's fade-in of
+/// [`SpeedProfile`], and the taper of a road profile over its first metres
+/// (with `t` a distance).
+pub fn fade_in_gain<R: Real>(t: R, t_fade: R) -> (R, R) {
+    if t >= t_fade {
+        return (R::ONE, R::ZERO);
+    }
+    if t <= R::ZERO {
+        return (R::ZERO, R::ZERO);
+    }
+    // g = sin²(πt/(2T)) = (1 − cos(πt/T))/2, g' = π/(2T)·sin(πt/T)
+    let w = R::PI / t_fade;
+    let (s, c) = (w * t).sin_cos();
+    (R::of(0.5) * (R::ONE - c), R::of(0.5) * w * s)
+}
+
 /// Engine speed versus time, and the fade-in of the forcing.
 ///
 /// A run-up holds `rpm_start` for `t_settle` s, ramps linearly to `rpm_end` over
@@ -181,16 +198,7 @@ impl<R: Real> SpeedProfile<R> {
 
     /// Fade-in gain `g(t)` and its rate `dg/dt` (1/s).
     pub fn gain(&self, t: R) -> (R, R) {
-        if t >= self.fade_in {
-            return (R::ONE, R::ZERO);
-        }
-        if t <= R::ZERO {
-            return (R::ZERO, R::ZERO);
-        }
-        // g = sin²(πt/(2T)) = (1 − cos(πt/T))/2, g' = π/(2T)·sin(πt/T)
-        let w = R::PI / self.fade_in;
-        let (s, c) = (w * t).sin_cos();
-        (R::of(0.5) * (R::ONE - c), R::of(0.5) * w * s)
+        fade_in_gain(t, self.fade_in)
     }
 
     /// Everything eq. (11) needs at time `t`, with one sine–cosine pair.

@@ -174,38 +174,36 @@ impl<R: Real> Window<R> {
     }
 }
 
-/// Streaming band-limited mean square.
+/// Mean square and peak magnitude of the samples from `t_start` on: what every
+/// streaming measure averages (the band-limited objective, the `W_k`-weighted
+/// RMS, a mount's relative motion).
 #[derive(Debug, Clone, Copy)]
-pub struct BandLimitedMeanSquare<R: Real> {
-    filter: Biquad<R>,
+pub struct WindowStats<R: Real> {
     t_start: R,
     sum: R,
     count: u64,
     peak: R,
 }
 
-impl<R: Real> BandLimitedMeanSquare<R> {
-    /// A fresh accumulator for `window`.
-    pub fn new(window: &Window<R>) -> Self {
-        BandLimitedMeanSquare {
-            filter: Biquad::butterworth_lowpass(window.cutoff_hz, window.sample_rate_hz),
-            t_start: window.t_start,
+impl<R: Real> WindowStats<R> {
+    /// Nothing taken yet; samples before `t_start` (s) will not count.
+    pub fn new(t_start: R) -> Self {
+        WindowStats {
+            t_start,
             sum: R::ZERO,
             count: 0,
             peak: R::ZERO,
         }
     }
-    /// Take the sample `x` at time `t`; returns the filtered value.
-    pub fn push(&mut self, t: R, x: R) -> R {
-        let y = self.filter.push(x);
+    /// Take the sample `y` at time `t` (counted from `t_start` on).
+    pub fn push(&mut self, t: R, y: R) {
         if t >= self.t_start {
             self.sum += y * y;
             self.count += 1;
             self.peak = R::max_of(self.peak, y.abs());
         }
-        y
     }
-    /// The mean square so far (units of the signal squared).
+    /// The mean square so far (units of the signal squared; 0 before a sample).
     pub fn mean_square(&self) -> R {
         if self.count == 0 {
             R::ZERO
@@ -213,13 +211,52 @@ impl<R: Real> BandLimitedMeanSquare<R> {
             self.sum / R::of(self.count as f64)
         }
     }
-    /// The largest filtered magnitude in the window.
+    /// The root mean square so far (units of the signal).
+    pub fn rms(&self) -> R {
+        self.mean_square().sqrt()
+    }
+    /// The largest magnitude taken.
     pub fn peak(&self) -> R {
         self.peak
     }
-    /// Samples averaged.
+    /// Samples taken.
     pub fn count(&self) -> u64 {
         self.count
+    }
+}
+
+/// Streaming band-limited mean square.
+#[derive(Debug, Clone, Copy)]
+pub struct BandLimitedMeanSquare<R: Real> {
+    filter: Biquad<R>,
+    stats: WindowStats<R>,
+}
+
+impl<R: Real> BandLimitedMeanSquare<R> {
+    /// A fresh accumulator for `window`.
+    pub fn new(window: &Window<R>) -> Self {
+        BandLimitedMeanSquare {
+            filter: Biquad::butterworth_lowpass(window.cutoff_hz, window.sample_rate_hz),
+            stats: WindowStats::new(window.t_start),
+        }
+    }
+    /// Take the sample `x` at time `t`; returns the filtered value.
+    pub fn push(&mut self, t: R, x: R) -> R {
+        let y = self.filter.push(x);
+        self.stats.push(t, y);
+        y
+    }
+    /// The mean square so far (units of the signal squared).
+    pub fn mean_square(&self) -> R {
+        self.stats.mean_square()
+    }
+    /// The largest filtered magnitude in the window.
+    pub fn peak(&self) -> R {
+        self.stats.peak()
+    }
+    /// Samples averaged.
+    pub fn count(&self) -> u64 {
+        self.stats.count()
     }
 }
 

@@ -9,7 +9,7 @@
     clippy::indexing_slicing
 )]
 
-use hemopt_core::comfort::WkWeighting;
+use hemopt_core::comfort::{WeightedRms, WkWeighting};
 
 /// ISO 2631-1 Table 3, `W_k` (factor × 1000) at the one-third-octave centres.
 const TABLE_3: [(f64, f64); 37] = [
@@ -114,4 +114,32 @@ fn a_sample_rate_too_low_for_the_100_hz_corner_is_refused() {
     let e = WkWeighting::<f64>::new(200.0).err().unwrap();
     assert_eq!(e.field, "comfort.sample_rate_hz");
     assert!(WkWeighting::<f64>::new(250.0).is_ok());
+}
+
+#[test]
+fn the_weighted_rms_of_a_sine_is_its_amplitude_times_the_table_s_factor_over_root_2() {
+    // ISO 2631-1's measure of a pure tone: a_w = A·W_k(f)/√2, with W_k(f) from the
+    // standard's Table 3 (not from the filter): within the 1 % of the 2 kHz
+    // warping and the 3-digit table.
+    let fs = 2000.0;
+    let amplitude = 0.7;
+    for (f, w) in TABLE_3
+        .iter()
+        .filter(|(f, _)| [1.0, 4.0, 6.3, 12.5, 31.5].contains(f))
+    {
+        // The 0.4 Hz band limit settles in 10 s; 8 s averaged after it.
+        let mut rms = WeightedRms::<f64>::new(fs, 10.0).unwrap();
+        for k in 0..(18.0 * fs) as usize {
+            let t = k as f64 / fs;
+            rms.push(t, amplitude * (2.0 * std::f64::consts::PI * f * t).sin());
+        }
+        let expect = amplitude * w / 1000.0 / std::f64::consts::SQRT_2;
+        assert!(
+            (rms.rms() - expect).abs() <= 1.2e-2 * expect,
+            "{f} Hz: {} against {expect}",
+            rms.rms()
+        );
+        assert!(rms.peak() >= rms.rms() * 1.3 && rms.peak() <= rms.rms() * 1.5);
+    }
+    assert!(WeightedRms::<f64>::new(100.0, 0.0).is_err());
 }

@@ -7,6 +7,8 @@
 //! ## Modules, bottom to top
 //!
 //! - [`engine`]: the V-4 engine's excitation coefficients of eq. (11) from geometry;
+//! - [`road`]: the road under model No. 1's wheels: an ISO 8608 random profile
+//!   and a discrete obstacle, read as each tyre's displacement and its rate;
 //! - [`vehicle`]: models No. 1 and No. 2 (structure, dynamics, analytic Jacobian and
 //!   the structured Rosenbrock solve);
 //! - [`error`]: the host's error type, exit statuses and messages in the user's terms;
@@ -54,5 +56,6 @@ pub mod plot;
 pub mod progress;
 pub mod report;
 pub mod reproduce;
+pub mod road;
 pub mod study;
 pub mod vehicle;

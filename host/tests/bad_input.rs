@@ -903,6 +903,121 @@ fn cases() -> Vec<Case> {
             "vehicle.body.mass_kg",
             "1e300",
         ),
+        // ----- duties: [road], [road.obstacle], [idle], --duty
+        toml(
+            "unknown road class",
+            "[road]\nclass = \"F\"\n",
+            "road.class",
+            "F",
+        ),
+        toml(
+            "road speed zero",
+            "[road]\nspeed_kmh = 0.0\n",
+            "road.speed_kmh",
+            "0",
+        ),
+        toml(
+            "road speed too high",
+            "[road]\nspeed_kmh = 400.0\n",
+            "road.speed_kmh",
+            "400",
+        ),
+        toml(
+            "road settle negative",
+            "[road]\nsettle_s = -1.0\n",
+            "road.settle_s",
+            "-1",
+        ),
+        toml(
+            "road duration zero",
+            "[road]\nduration_s = 0.0\n",
+            "road.duration_s",
+            "0",
+        ),
+        toml("road seed negative", "[road]\nseed = -3\n", "road.seed", ""),
+        toml(
+            "road coherence above 1",
+            "[road]\ncoherence = 1.5\n",
+            "road.coherence",
+            "1.5",
+        ),
+        toml(
+            "obstacle too high",
+            "[road.obstacle]\nheight_mm = 300.0\n",
+            "road.obstacle.height_mm",
+            "300",
+        ),
+        toml(
+            "obstacle too short",
+            "[road.obstacle]\nheight_mm = 20.0\nlength_m = 0.01\n",
+            "road.obstacle.length_m",
+            "0.01",
+        ),
+        toml(
+            "obstacle on an unknown side",
+            "[road.obstacle]\nside = \"middle\"\n",
+            "road.obstacle.side",
+            "middle",
+        ),
+        toml(
+            "obstacle after the run",
+            "[road.obstacle]\nheight_mm = 20.0\nat_s = 30.0\n",
+            "road.obstacle.at_s",
+            "30",
+        ),
+        toml(
+            "unknown obstacle key",
+            "[road.obstacle]\nwidth_m = 1.0\n",
+            "width_m",
+            "",
+        ),
+        toml("idle speed zero", "[idle]\nrpm = 0.0\n", "idle.rpm", "0"),
+        toml(
+            "idle settle too long",
+            "[idle]\nsettle_s = 100.0\n",
+            "idle.settle_s",
+            "100",
+        ),
+        toml(
+            "idle duration negative",
+            "[idle]\nduration_s = -2.0\n",
+            "idle.duration_s",
+            "-2",
+        ),
+        cli(
+            "unknown duty",
+            &["objective", "--model", "1", "--duty", "highway"],
+            "--duty",
+            "highway",
+        ),
+        cli(
+            "road duty on model No. 2",
+            &["objective", "--model", "2", "--duty", "road"],
+            "--duty",
+            "model No. 2",
+        ),
+        cli(
+            "duty with a constant speed",
+            &[
+                "simulate", "--model", "1", "--duty", "idle", "--rpm", "900", "--out", "d.csv",
+            ],
+            "--duty",
+            "--rpm",
+        ),
+        cli(
+            "unknown duty to simulate",
+            &[
+                "simulate",
+                "--model",
+                "1",
+                "--duty",
+                "idle-road",
+                "--out",
+                "d.csv",
+            ],
+            "--duty",
+            "idle-road",
+        ),
     ]
 }
 

@@ -31,6 +31,7 @@ struct Field {
 
 const OBJ3: &[&str] = &["objective", "--model", "3", "--json"];
 const OBJ1: &[&str] = &["objective", "--model", "1", "--json"];
+const ROAD1: &[&str] = &["objective", "--model", "1", "--duty", "road", "--json"];
 
 const fn hem(key: &'static str, values: &'static [&'static str]) -> Field {
     Field {
@@ -119,6 +120,34 @@ fn fields() -> Vec<Field> {
             values: &["1e-300", "1e12"],
             extra: "",
             args: OBJ1,
+        },
+        Field {
+            table: "road",
+            key: "speed_kmh",
+            values: &["1e-300", "250.0"],
+            extra: "class = \"E\"\n",
+            args: ROAD1,
+        },
+        Field {
+            table: "road",
+            key: "coherence",
+            values: &["1.0"],
+            extra: "",
+            args: ROAD1,
+        },
+        Field {
+            table: "road.obstacle",
+            key: "height_mm",
+            values: &["-150.0", "150.0"],
+            extra: "length_m = 0.05\n",
+            args: ROAD1,
+        },
+        Field {
+            table: "idle",
+            key: "rpm",
+            values: &["1e-300", "20000.0"],
+            extra: "",
+            args: &["objective", "--model", "1", "--duty", "idle", "--json"],
         },
         Field {
             table: "reproduce",

@@ -20,6 +20,7 @@
 pub mod args;
 mod config_cmd;
 mod dts_bench;
+mod duty;
 mod dynstiff;
 mod fit;
 mod modes;

@@ -1,4 +1,6 @@
-//! `hemopt objective`: one objective evaluation, against the baseline design.
+//! `hemopt objective`: one objective evaluation, against the baseline design;
+//! with `--duty idle|road|idle+road`, model No. 1's measures under that duty
+//! (`models::duty`).
 
 use std::fmt::Write as _;
 
@@ -10,6 +12,7 @@ use super::{args, work, Ctx};
 use crate::config::DesignPoint;
 use crate::error::{check_baseline, design_context, HemoptError, SpeedAt};
 use crate::models;
+use crate::models::duty::Duty;
 use crate::output::stdout::{emit, emit_json};
 
 /// `hemopt objective`.
@@ -22,6 +25,11 @@ pub struct ObjectiveArgs {
     /// K_r,C_1,I_i,R_i,C_b, each in [0.5, 2]); default: the baseline, all 1.
     #[arg(long, allow_hyphen_values = true)]
     pub ratios: Option<String>,
+    /// The duty: runup (the default, the paper's objective), idle, road or
+    /// idle+road (model No. 1: the seat's W_k-weighted RMS, the mounts'
+    /// relative motion).
+    #[arg(long, allow_hyphen_values = true)]
+    pub duty: Option<String>,
 }
 
 /// Run `hemopt objective`.
@@ -35,6 +43,10 @@ pub fn run(ctx: &Ctx, a: &ObjectiveArgs) -> Result<(), HemoptError> {
         Some(text) => space.parse("--ratios", text)?,
         None => base.clone(),
     };
+    let duty = duty_of(a.duty.as_deref(), kind)?;
+    if duty != Duty::RunUp {
+        return super::duty::objective(ctx, duty, &space, &design);
+    }
     let runs = if design == base { 1.0 } else { 2.0 };
     ctx.admit(&work::evaluations(cfg, kind, runs))?;
     let profile = cfg.run_up.profile().ok().map(SpeedAt);
@@ -111,4 +123,24 @@ pub fn run(ctx: &Ctx, a: &ObjectiveArgs) -> Result<(), HemoptError> {
         let _ = writeln!(s, "improvement                          = {imp:.3} %");
         emit(&s)
     }
+}
+
+/// The duty `--duty` names (the run-up without it); a duty other than the
+/// run-up needs model No. 1.
+pub(super) fn duty_of(text: Option<&str>, kind: models::ModelKind) -> Result<Duty, HemoptError> {
+    let duty = match text {
+        Some(t) => Duty::parse("--duty", t)?,
+        None => Duty::RunUp,
+    };
+    if duty != Duty::RunUp && kind != models::ModelKind::Full {
+        return Err(super::args::input(
+            "--duty",
+            format!(
+                "{} needs --model 1 (the vehicle on its road, with a driver's seat); model No. {} has the run-up only",
+                duty.name(),
+                kind.number()
+            ),
+        ));
+    }
+    Ok(duty)
 }

@@ -31,6 +31,10 @@ pub struct SimulateArgs {
     /// K_r,C_1,I_i,R_i,C_b, each in [0.5, 2]); default: the baseline, all 1.
     #[arg(long, allow_hyphen_values = true)]
     pub ratios: Option<String>,
+    /// A duty of model No. 1 instead of the run-up: idle, road or idle+road
+    /// (the `[idle]` and `[road]` tables; runup is the run-up).
+    #[arg(long, conflicts_with_all = ["rpm", "run_up", "duration"], allow_hyphen_values = true)]
+    pub duty: Option<String>,
     /// CSV file to write.
     #[arg(long, allow_hyphen_values = true)]
     pub out: std::path::PathBuf,
@@ -49,6 +53,10 @@ pub fn run(ctx: &Ctx, a: &SimulateArgs) -> Result<(), HemoptError> {
         Some(text) => space.parse("--ratios", text)?,
         None => space.baseline(),
     };
+    let duty = super::objective::duty_of(a.duty.as_deref(), kind)?;
+    if duty != crate::models::duty::Duty::RunUp {
+        return duty_series(ctx, a, duty, &space, &design);
+    }
     let (profile, window) = match a.rpm {
         Some(rpm) => {
             let p = SpeedProfile::constant(rpm).map_err(|_| {
@@ -130,5 +138,42 @@ pub fn run(ctx: &Ctx, a: &SimulateArgs) -> Result<(), HemoptError> {
         }))
     } else {
         emit(&format!("wrote {rows} samples to {}\n", a.out.display()))
+    }
+}
+
+/// `hemopt simulate --model 1 --duty …`: the duty's time series.
+fn duty_series(
+    ctx: &Ctx,
+    a: &SimulateArgs,
+    duty: crate::models::duty::Duty,
+    space: &crate::config::DesignSpace,
+    design: &crate::config::DesignPoint,
+) -> Result<(), HemoptError> {
+    let cfg = &ctx.cfg;
+    let plan = super::duty::admitted_plan(ctx, duty, 1.0)?;
+    let mut sink = RowSink::open("--out", &a.out)?;
+    let header = models::duty::DUTY_COLUMNS.to_vec();
+    sink.header(&header)?;
+    let (_, e) = models::duty::simulate_duty(cfg, &plan, design, |r| sink.push(r))
+        .map_err(|e| super::duty::in_run(cfg, &plan, space, design, e))?;
+    let rows = sink.finish()?;
+    let m = e.measures;
+    if ctx.json {
+        emit_json(&json!({
+            "model": 1,
+            "duty": duty.name(),
+            "ratios": design.ratios(),
+            "out": a.out.display().to_string(),
+            "samples": rows,
+            "columns": header,
+            "seat_wk_rms_m_s2": m.seat_wk_rms_m_s2,
+        }))
+    } else {
+        emit(&format!(
+            "wrote {rows} samples of duty {} to {} (seat W_k RMS {:.4e} m/s^2)\n",
+            duty.name(),
+            a.out.display(),
+            m.seat_wk_rms_m_s2
+        ))
     }
 }

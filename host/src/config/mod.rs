@@ -8,6 +8,7 @@
 //! - [`design`]: the `[design]` table, the design variables and their bounds;
 //! - [`hem`]: the `[hem]` table, read, written, commented and documented through
 //!   the core's one list of the mount's parameters;
+//! - `idle`: the `[idle]` table, the engine's constant speed of the idle duty;
 //! - this file: the other tables and the whole configuration.
 
 use hemopt_core::excitation::{OrderCoeffs, SpeedProfile};
@@ -22,9 +23,11 @@ use crate::error::HemoptError;
 mod commented;
 pub mod design;
 pub mod hem;
+mod idle;
 
 pub use design::{DesignConfig, DesignPoint, DesignSpace};
 pub use hem::{DecouplerKind, HemConfig};
+pub use idle::IdleConfig;
 
 /// Model No. 3 (seed Section IV.B).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
@@ -238,6 +241,10 @@ pub struct Config {
     pub engine: crate::engine::EngineConfig,
     /// Engine, mounts, body, suspension of models No. 1 and 2 (`model.md` (vehicle part)).
     pub vehicle: crate::vehicle::config::VehicleConfig,
+    /// The road of the road duties (model No. 1; `model.md` §19).
+    pub road: crate::road::RoadConfig,
+    /// The idle duty (model No. 1).
+    pub idle: IdleConfig,
 }
 
 impl Config {
@@ -345,6 +352,8 @@ impl Config {
                     e => e,
                 })
             })?;
+        self.road.validate()?;
+        self.idle.validate()?;
         let r = &self.reproduce;
         let count = |name: &'static str, v: u64, lo: f64, hi: f64| {
             ParamError::check(name, v as f64, lo, hi, false)

@@ -8,7 +8,8 @@
 //! model and hemopt's version, and holding that TOML itself: a file is used only when
 //! its configuration text and version match exactly, so a hash collision or a stale
 //! file costs a recomputation, never a wrong answer. A cache that cannot be read or
-//! written only makes the command slower.
+//! written only makes the command slower. The duties' baseline measures
+//! ([`duty_baseline`]) are kept the same way, one file per configuration and duty.
 
 use std::hash::{Hash, Hasher};
 use std::io::Write;
@@ -17,6 +18,7 @@ use std::path::PathBuf;
 use hemopt_core::hem::DesignRatios;
 use serde::{Deserialize, Serialize};
 
+use super::duty::{evaluate_duty, DutyMeasures, DutyPlan};
 use super::{evaluate, Evaluation, ModelKind};
 use crate::config::Config;
 use crate::error::HemoptError;
@@ -84,9 +86,54 @@ pub fn baseline(cfg: &Config, kind: ModelKind) -> Result<Evaluation, HemoptError
     Ok(e)
 }
 
+#[derive(Debug, Serialize, Deserialize)]
+struct DutyEntry {
+    version: String,
+    duty: String,
+    config: String,
+    measures: DutyMeasures,
+}
+
+/// The baseline's measures (all ratios 1) under `plan` (model No. 1), from the
+/// cache when it holds this configuration and duty, else computed and stored.
+pub fn duty_baseline(cfg: &Config, plan: &DutyPlan) -> Result<DutyMeasures, HemoptError> {
+    let text = toml::to_string(cfg).ok();
+    let version = env!("CARGO_PKG_VERSION");
+    let duty = plan.duty.name();
+    let path = match (&text, cache_dir()) {
+        (Some(t), Some(dir)) => {
+            let mut h = std::collections::hash_map::DefaultHasher::new();
+            (t, duty, version).hash(&mut h);
+            Some(dir.join(format!("duty-{:016x}.json", h.finish())))
+        }
+        _ => None,
+    };
+    if let (Some(p), Some(t)) = (&path, &text) {
+        let hit = std::fs::read(p)
+            .ok()
+            .and_then(|b| serde_json::from_slice::<DutyEntry>(&b).ok())
+            .filter(|e| e.version == version && e.duty == duty && &e.config == t);
+        if let Some(e) = hit {
+            return Ok(e.measures);
+        }
+    }
+    let m = evaluate_duty(cfg, plan, &DesignRatios::baseline())?.measures;
+    if let (Some(p), Some(t)) = (path, text) {
+        let entry = DutyEntry {
+            version: version.into(),
+            duty: duty.into(),
+            config: t,
+            measures: m,
+        };
+        // Only a faster next run depends on this: a failure is not the command's.
+        store(&p, &entry).ok();
+    }
+    Ok(m)
+}
+
 /// Write the entry beside its place and rename it there (readers see a whole
 /// file or none); a failed write removes what it left.
-fn store(path: &std::path::Path, entry: &Entry) -> std::io::Result<()> {
+fn store(path: &std::path::Path, entry: &impl Serialize) -> std::io::Result<()> {
     let dir = path.parent().unwrap_or(std::path::Path::new("."));
     std::fs::create_dir_all(dir)?;
     let bytes = serde_json::to_vec(entry).map_err(std::io::Error::other)?;

@@ -9,9 +9,12 @@
 //!   work on them is written once, generic over the size);
 //! - [`evaluate`]: the objective of a design; [`baseline`]: the baseline's, computed
 //!   once per configuration;
-//! - [`series`]: time series of any model, streamed row by row.
+//! - [`series`]: time series of any model, streamed row by row;
+//! - [`duty`]: model No. 1 under each duty of the mount (run-up, idle, road,
+//!   idle on the road) and its ride-comfort and shake measures.
 
 pub mod baseline;
+pub mod duty;
 pub mod integrator;
 pub mod series;
 

@@ -1,8 +1,9 @@
 //! The first-order system `y = [q, q̇, fluid₁, fluid₂, fluid₃]` that models No. 1
 //! and No. 2 share: the linear mechanical part of [`Structure`] (as `M⁻¹K`, `M⁻¹C`),
 //! each mount's fluid through the core's eqs. (1)–(9), the engine excitation of
-//! eq. (11) and the gyroscopic term of the engine's full inertia tensor; and the
-//! outputs read from it (mount forces, seat acceleration, energy).
+//! eq. (11), the road under the tyres of eq. (12) (model No. 1, when it has one)
+//! and the gyroscopic term of the engine's full inertia tensor; and the outputs
+//! read from it (mount forces, seat acceleration, energy).
 
 // Matrix code indexes rows and columns as the equations do.
 #![allow(clippy::needless_range_loop)]
@@ -16,6 +17,7 @@ use super::config::MountConfig;
 use super::structure::Structure;
 use super::{VehicleError, FLUID_STATES, MOUNTS};
 use crate::engine::EngineCoefficients;
+use crate::road::{WheelInput, WHEELS};
 
 /// The forces of one mount at one instant.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -51,6 +53,14 @@ pub(crate) struct FluidLink {
     seat_base: f64,
 }
 
+/// The road under the tyres: eq. (12)'s `k_tj x_tj` on each wheel's row.
+#[derive(Debug, Clone)]
+pub(crate) struct RoadLink {
+    input: std::sync::Arc<dyn WheelInput>,
+    /// `M⁻¹ e_j k_tj` of each wheel `j` (n×4, row-major).
+    gain: Vec<f64>,
+}
+
 /// The first-order system `y = [q, v, fluid₁, fluid₂, fluid₃]` shared by both models.
 #[derive(Debug, Clone)]
 pub struct Dynamics {
@@ -70,6 +80,8 @@ pub struct Dynamics {
     seat_v: Vec<f64>,
     /// Constant part of the Jacobian (ns×ns, row-major).
     pub(crate) jac_const: Vec<f64>,
+    /// The road (none: the tyres stand on a still ground).
+    road: Option<RoadLink>,
 }
 
 /// Fluid energy `½ Σ C P² + ½ Σ I Q²` of one mount (J).
@@ -164,7 +176,57 @@ impl Dynamics {
             seat_q,
             seat_v,
             jac_const,
+            road: None,
         })
+    }
+
+    /// Put the tyres on `input`, in the order of their wheels (model No. 1; a
+    /// model without tyres feels nothing of it).
+    pub(crate) fn set_road(
+        &mut self,
+        input: std::sync::Arc<dyn WheelInput>,
+    ) -> Result<(), VehicleError> {
+        let n = self.st.n;
+        let minv = invert(&self.st.mass, n).ok_or(VehicleError::NotPositiveDefinite {
+            what: "mass matrix",
+        })?;
+        let mut gain = vec![0.0; n * WHEELS];
+        for (j, &(c, k_t)) in self.st.tyres.iter().enumerate().take(WHEELS) {
+            for r in 0..n {
+                gain[r * WHEELS + j] = minv[r * n + c] * k_t;
+            }
+        }
+        self.road = Some(RoadLink { input, gain });
+        Ok(())
+    }
+
+    /// The road under each wheel at `t`: `(x_t, ẋ_t)` (m, m/s); none without a road.
+    pub fn road_inputs(&self, t: f64) -> Option<[(f64, f64); WHEELS]> {
+        self.road.as_ref().map(|r| r.input.wheels(t))
+    }
+
+    /// Add the road's `M⁻¹ k_t x_t` (`rate`: its time derivative `M⁻¹ k_t ẋ_t`,
+    /// for `∂f/∂t`) to the acceleration rows of `out`.
+    pub(crate) fn add_road(&self, t: f64, rate: bool, out: &mut [f64]) {
+        let Some(road) = &self.road else {
+            return;
+        };
+        let n = self.st.n;
+        let w = road.input.wheels(t);
+        let x: [f64; WHEELS] = std::array::from_fn(|j| if rate { w[j].1 } else { w[j].0 });
+        for r in 0..n {
+            out[n + r] += dot(&road.gain[r * WHEELS..(r + 1) * WHEELS], &x);
+        }
+    }
+
+    /// The axial compression `x_e = w·q` of every mount (m).
+    pub fn compressions(&self, y: &[f64]) -> [f64; MOUNTS] {
+        let q = &y[..self.st.n];
+        let mut out = [0.0; MOUNTS];
+        for (slot, l) in out.iter_mut().zip(&self.st.links) {
+            *slot = dot(&l.w, q);
+        }
+        out
     }
 
     pub(crate) fn fluid_state(&self, y: &[f64], i: usize) -> [f64; HEM_STATES] {
@@ -234,6 +296,7 @@ impl Dynamics {
         for a in 0..3 {
             dydt[n + 3 + a] -= dg[a];
         }
+        self.add_road(t, false, dydt);
     }
 
     /// The forces of every mount.
@@ -264,7 +327,9 @@ impl Dynamics {
         out
     }
 
-    /// Seat vertical acceleration (model No. 1; 0 without a seat row), m/s².
+    /// Seat vertical acceleration (model No. 1; 0 without a seat row), m/s². The
+    /// road has no direct part in it: the tyre forces act on the wheels' rows,
+    /// whose masses are apart from the body's.
     pub fn seat_acceleration(&self, y: &[f64]) -> f64 {
         if self.st.seat_row.is_none() {
             return 0.0;

@@ -1,6 +1,7 @@
 //! Model No. 1: the 13-DOF full vehicle (seed eqs. (12)–(31)): the 6-DOF engine on
 //! three inclined HEMs on a body that heaves, rolls and pitches, on four
-//! suspensions, unsprung masses and tyres (road input zero).
+//! suspensions, unsprung masses and tyres, on a still ground or on a road
+//! ([`FullVehicleModel::with_road`]).
 //!
 //! State (47): `q = [x_e, y_e, z_e, θ_ex, θ_ey, θ_ez, x_s, θ_sy, θ_sz, x_u1 … x_u4]`
 //! (paper frame; wheels front-left, rear-left, rear-right, front-right), `q̇`, then
@@ -20,6 +21,8 @@ use super::dynamics::{design, Dynamics};
 use super::structure::Structure;
 use super::{MountForce, VehicleError, VehicleSystem, FLUID_STATES, MOUNTS};
 use crate::engine::EngineCoefficients;
+use crate::road::{WheelInput, WHEELS};
+use std::sync::Arc;
 
 /// Mechanical degrees of freedom of model No. 1.
 pub const FULL_DOF: usize = 13;
@@ -80,6 +83,23 @@ impl FullVehicleModel {
         Ok(FullVehicleModel {
             dynamics: Dynamics::new(st, fluid, forcing, profile)?,
         })
+    }
+
+    /// The same model with its tyres on `road` (eq. (12)'s `x_t`).
+    pub fn with_road(mut self, road: Arc<dyn WheelInput>) -> Result<Self, VehicleError> {
+        self.dynamics.set_road(road)?;
+        Ok(self)
+    }
+
+    /// The road under each wheel at `t`, `(x_t, ẋ_t)` (m, m/s); none on a still
+    /// ground.
+    pub fn road_inputs(&self, t: f64) -> Option<[(f64, f64); WHEELS]> {
+        self.dynamics.road_inputs(t)
+    }
+
+    /// The axial compression of each mount, engine against body (m).
+    pub fn mount_compressions(&self, y: &[f64; FULL_STATES]) -> [f64; MOUNTS] {
+        self.dynamics.compressions(y)
     }
 
     /// Each mount's fluid after the design ratios.

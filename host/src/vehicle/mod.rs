@@ -3,7 +3,8 @@
 //! - [`powertrain`]: model No. 2, the 6-DOF engine on three inclined HEMs to the
 //!   ground (seed eqs. (17)–(31) with the body held still);
 //! - [`full`]: model No. 1, the 13-DOF vehicle: the engine on three HEMs on a body
-//!   that heaves, rolls and pitches on four suspensions and wheels (eqs. (12)–(31));
+//!   that heaves, rolls and pitches on four suspensions and wheels (eqs. (12)–(31)),
+//!   on a still ground or on a road ([`crate::road`]);
 //! - [`config`]: the mechanical data (masses, inertias, mount positions and rubber,
 //!   suspension, seat) with the baseline as default, and its validation;
 //! - [`structure`]: the linear mechanical part (mass, stiffness, damping, mount

@@ -15,7 +15,7 @@
 //!   (No. 2) solve after the coordinates no mount acts on are eliminated
 //!   (`schur.rs`).
 //!
-//! `∂f/∂t` is exact: only the excitation depends on time.
+//! `∂f/∂t` is exact: only the excitation and the road depend on time.
 
 // Matrix code indexes rows and columns as the equations do.
 #![allow(clippy::needless_range_loop)]
@@ -129,7 +129,7 @@ impl Dynamics {
         }
     }
 
-    /// `∂f/∂t`: only the excitation depends on time explicitly.
+    /// `∂f/∂t`: only the excitation and the road depend on time explicitly.
     pub fn time_derivative(&self, t: f64, out: &mut [f64]) {
         out.fill(0.0);
         let n = self.st.n;
@@ -137,6 +137,7 @@ impl Dynamics {
         for r in 0..n {
             out[n + r] = dot(&self.ext_gain[r * 6..(r + 1) * 6], &df);
         }
+        self.add_road(t, true, out);
     }
 }
 

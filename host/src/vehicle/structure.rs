@@ -76,6 +76,9 @@ pub struct Structure {
     pub(crate) inertia: [[f64; 3]; 3],
     /// Seat vertical acceleration as a row over the accelerations (model No. 1).
     pub(crate) seat_row: Option<Vec<f64>>,
+    /// Each tyre's wheel coordinate and stiffness (N/m), in the wheels' order
+    /// (model No. 1; the road acts through them, eq. (12)).
+    pub(crate) tyres: Vec<(usize, f64)>,
 }
 
 /// The engine DOF names (paper frame).
@@ -99,6 +102,7 @@ impl Structure {
             links: Vec::new(),
             inertia: [[0.0; 3]; 3],
             seat_row: None,
+            tyres: Vec::new(),
         }
     }
 
@@ -235,6 +239,7 @@ impl Structure {
                 }
             }
             s.stiffness[(9 + i) * n + 9 + i] += wh.tyre;
+            s.tyres.push((9 + i, wh.tyre));
             s.mass[(9 + i) * n + 9 + i] = wh.unsprung_mass;
         }
         let seat = nvh_to_paper(b.seat_m);
