@@ -729,6 +729,31 @@ fn cases() -> Vec<Case> {
             "--out",
             "regular file",
         ),
+        cli(
+            "duty study budget zero",
+            &["study", "duty", "--quick", "--budget", "0"],
+            "--budget",
+            "0",
+        ),
+        cli(
+            "duty study seed negative",
+            &["study", "duty", "--quick", "--seed", "-3"],
+            "--seed",
+            "-3",
+        ),
+        cli(
+            "duty study folder under a regular file",
+            &["study", "duty", "--quick", "--out", "blocker/out"],
+            "blocker/out",
+            "not a folder",
+        ),
+        Case {
+            what: "duty study with an idle speed out of range",
+            args: &["study", "duty", "--quick"],
+            config: Some("[idle]\nrpm = -800\n"),
+            field: "idle.rpm",
+            value: "-800",
+        },
         // ----- one grammar
         cli("no arguments", &[], "a command is required", "dynstiff"),
         cli(

@@ -1,5 +1,6 @@
-//! `hemopt study params`: the parameter study of Fig. 3, published into one
-//! folder as a set with its `manifest.json`.
+//! `hemopt study params`: the parameter study of Fig. 3; `hemopt study duty`:
+//! every duty of the mount at once. Each is published into one folder as a set
+//! with its `manifest.json`.
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -32,12 +33,35 @@ pub enum StudyKind {
         #[arg(long)]
         quick: bool,
     },
+    /// Run-up isolation against idle vibration and road shake (model No. 1): the
+    /// Pareto front by the ε-constraint method, the static travel as a constraint.
+    Duty {
+        /// Output directory.
+        #[arg(long, default_value = "hemopt-out", allow_hyphen_values = true)]
+        out: PathBuf,
+        /// Two ε levels, small budgets, short runs.
+        #[arg(long)]
+        quick: bool,
+        /// DTS seed, the same for every level (default: reproduce.seed of the
+        /// configuration).
+        #[arg(long, allow_hyphen_values = true, value_parser = super::args::whole)]
+        seed: Option<u64>,
+        /// DTS evaluations per ε level (default 150, 24 with --quick).
+        #[arg(long, allow_hyphen_values = true, value_parser = super::args::whole)]
+        budget: Option<u64>,
+    },
 }
 
 /// Run `hemopt study`.
 pub fn run(ctx: &Ctx, a: &StudyArgs) -> Result<(), HemoptError> {
     match &a.which {
         StudyKind::Params { out, quick } => params(ctx, out, *quick),
+        StudyKind::Duty {
+            out,
+            quick,
+            seed,
+            budget,
+        } => duty(ctx, out, *quick, *seed, *budget),
     }
 }
 
@@ -86,6 +110,106 @@ fn params(ctx: &Ctx, out: &std::path::Path, quick: bool) -> Result<(), HemoptErr
         let _ = writeln!(
             s,
             "wrote fig3-*.svg, fig3.csv, fig3-ranking.csv to {}",
+            out.display()
+        );
+        emit(&s)
+    }
+}
+
+fn duty(
+    ctx: &Ctx,
+    out: &std::path::Path,
+    quick: bool,
+    seed: Option<u64>,
+    budget: Option<u64>,
+) -> Result<(), HemoptError> {
+    use crate::study::duty::{duty_study, quick_config, seconds_per_design, DutySettings};
+    let cfg = if quick {
+        quick_config(&ctx.cfg)
+    } else {
+        ctx.cfg.clone()
+    };
+    let seed = seed.unwrap_or(cfg.reproduce.seed);
+    let mut settings = if quick {
+        DutySettings::quick(seed)
+    } else {
+        DutySettings::full(seed)
+    };
+    if let Some(b) = budget {
+        settings.budget = super::args::count_in("--budget", b, 1, 1_000_000)?;
+    }
+    let runs = (settings.levels.len() as u64 * settings.budget) as f64;
+    ctx.admit(&work::simulations(
+        &cfg,
+        crate::models::ModelKind::Full,
+        runs,
+        seconds_per_design(&cfg),
+        "use --quick, lower --budget, or shorten the run-up, idle and road runs",
+    ))?;
+    let mut command = format!("hemopt study duty --seed {seed}");
+    if quick {
+        command.push_str(" --quick");
+    }
+    if let Some(b) = budget {
+        let _ = write!(command, " --budget {b}");
+    }
+    let mut stage = Stage::folder("--out", out, &command, &crate::report::duty::names())?;
+    let bar = ctx
+        .progress()
+        .count("duty study (model No. 1)", runs as u64, "designs");
+    let study = duty_study(&cfg, &settings, &bar).map_err(|e| {
+        e.in_run(
+            "duty study (model No. 1: run-up, idle, road)".into(),
+            None,
+            crate::reproduce::hint(&cfg),
+        )
+    })?;
+    drop(bar);
+    let freqs = crate::dynstiff::log_frequencies(1.0, 200.0, if quick { 12 } else { 40 });
+    let curves = crate::study::duty::stiffness_curves(&cfg, &study, &[0.1, 1.0], &freqs)?;
+    let space = cfg.design_space()?;
+    for (name, bytes) in crate::report::duty::files(&cfg, &space, &study, &curves, &command)? {
+        stage.write(&name, &bytes)?;
+    }
+    stage.publish()?;
+    let row = |i: Option<usize>| {
+        i.and_then(|i| study.designs.get(i)).map(|d| {
+            let [r, i, o] = d.improvements_percent();
+            json!({"ratios": d.ratios, "runup_improvement_percent": r,
+                   "idle_improvement_percent": i, "road_improvement_percent": o,
+                   "static_deflection_mm": d.static_deflection_mm})
+        })
+    };
+    if ctx.json {
+        emit_json(&json!({
+            "out": out.display().to_string(),
+            "baseline": study.baseline,
+            "knee": row(study.knee),
+            "paper": row(study.paper),
+            "front": study.front.iter().map(|&i| row(Some(i))).collect::<Vec<_>>(),
+            "sub_problems": study.sub_problems,
+            "simulated": study.simulated,
+        }))
+    } else {
+        let mut s = String::new();
+        let line = |s: &mut String, name: &str, i: Option<usize>| {
+            if let Some(d) = i.and_then(|i| study.designs.get(i)) {
+                let [r, i, o] = d.improvements_percent();
+                let _ =
+                    writeln!(
+                    s,
+                    "{name:<28} run-up {r:>6.1} %  idle {i:>6.1} %  road {o:>6.1} %  (ratios {})",
+                    d.ratios.iter().map(|v| format!("{v:.3}")).collect::<Vec<_>>().join(", ")
+                );
+            }
+        };
+        line(&mut s, "paper-style optimum:", study.paper);
+        line(&mut s, "knee of the front:", study.knee);
+        let _ = writeln!(
+            s,
+            "{} designs on the front of {} simulated; wrote pareto.csv, pareto.svg, stiffness.csv, stiffness.svg, report.md to {}",
+            study.front.len(),
+            study.simulated,
             out.display()
         );
         emit(&s)

@@ -11,12 +11,15 @@
 //! - [`campbell`]: the Campbell diagram of the damped modes (SVG);
 //! - [`fit`]: the mount fitted to measured dynamic stiffness (`[hem]` TOML,
 //!   Markdown, CSV, SVG, JSON);
+//! - [`duty`]: every duty of the mount at once (the Pareto front, the dynamic
+//!   stiffness of its designs, the report);
 //! - [`csv`]: CSV documents of numbers;
 //! - [`reproduction_files`]: every document of `hemopt reproduce` as one set.
 
 pub mod campbell;
 pub mod csv;
 pub mod design;
+pub mod duty;
 pub mod dynstiff;
 pub mod fig3;
 pub mod fig4;

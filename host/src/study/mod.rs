@@ -1,8 +1,9 @@
 //! The paper's studies: the optimization of each model (Section IV, here), the
 //! steady state at constant speed ([`steady`]), the parameter study of Fig. 3
 //! (Section III, [`params`]) and the run-up curves of Fig. 4 (Section V,
-//! [`runup`]). Table I and the whole reproduction are `reproduce`.
+//! [`runup`]); beyond the paper, every duty of the mount at once ([`duty`]). Table I and the whole reproduction are `reproduce`.
 
+pub mod duty;
 pub mod params;
 pub mod runup;
 pub mod steady;
