@@ -19,6 +19,28 @@ use crate::error::{bound, HemoptError};
 /// `2n + 2` entries).
 pub const MAX_VARIABLES: usize = 12;
 
+/// `f::<N>(args…)` for `n` design variables, `N` a constant from 1 to
+/// [`MAX_VARIABLES`] (DTS works on arrays of a fixed length: one search per number
+/// of variables); any other `n` is refused as bad input of `design.variables`.
+macro_rules! with_dimension {
+    ($n:expr, $f:ident $args:tt) => {
+        $crate::config::design::with_dimension!(@arms $n, $f $args, 1 2 3 4 5 6 7 8 9 10 11 12)
+    };
+    (@arms $n:expr, $f:ident $args:tt, $($k:literal)*) => {
+        match $n {
+            $($k => $f::<$k> $args,)*
+            n => Err($crate::error::HemoptError::Input {
+                field: "design.variables".into(),
+                message: format!(
+                    "{n} variables: allowed 1 to {}",
+                    $crate::config::design::MAX_VARIABLES
+                ),
+            }),
+        }
+    };
+}
+pub(crate) use with_dimension;
+
 /// The widest ratio bounds allowed: `(0, MAX_RATIO]`.
 pub const MAX_RATIO: f64 = 100.0;
 

@@ -28,7 +28,7 @@ use std::sync::Mutex;
 
 use serde::Serialize;
 
-use crate::config::design::MAX_VARIABLES;
+use crate::config::design::with_dimension;
 use crate::config::{Config, DesignSpace};
 use crate::constrained::{decode, feasibility_first, Decoded};
 use crate::dts_driver::{minimize_fallible_observed, DriverOptions};
@@ -294,18 +294,7 @@ pub fn duty_study(
 ) -> Result<DutyStudy, HemoptError> {
     let space = cfg.design_space()?;
     space.check_box(&cfg.hem)?;
-    macro_rules! by_dimension {
-        ($($n:literal)*) => {
-            match space.len() {
-                $($n => study_in::<$n>(cfg, &space, settings, bar),)*
-                n => Err(HemoptError::Input {
-                    field: "design.variables".into(),
-                    message: format!("{n} variables: allowed 1 to {MAX_VARIABLES}"),
-                }),
-            }
-        };
-    }
-    by_dimension!(1 2 3 4 5 6 7 8 9 10 11 12)
+    with_dimension!(space.len(), study_in(cfg, &space, settings, bar))
 }
 
 fn study_in<const N: usize>(

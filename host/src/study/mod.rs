@@ -18,7 +18,7 @@ pub use steady::{steady_peak, SteadyPeak, SteadySettings};
 use hemopt_core::objective::improvement_percent;
 use serde::Serialize;
 
-use crate::config::design::MAX_VARIABLES;
+use crate::config::design::with_dimension;
 use crate::config::{Config, DesignSpace};
 use crate::dts_driver::{minimize_fallible_observed, DriverOptions};
 use crate::error::HemoptError;
@@ -71,19 +71,10 @@ pub fn optimize(
 ) -> Result<OptimizeReport, HemoptError> {
     let space = cfg.design_space()?;
     space.check_box(&cfg.hem)?;
-    // DTS works on arrays of a fixed length: one search per number of variables.
-    macro_rules! by_dimension {
-        ($($n:literal)*) => {
-            match space.len() {
-                $($n => optimize_in::<$n>(cfg, &space, kind, budget, seed, bar),)*
-                n => Err(HemoptError::Input {
-                    field: "design.variables".into(),
-                    message: format!("{n} variables: allowed 1 to {MAX_VARIABLES}"),
-                }),
-            }
-        };
-    }
-    by_dimension!(1 2 3 4 5 6 7 8 9 10 11 12)
+    with_dimension!(
+        space.len(),
+        optimize_in(cfg, &space, kind, budget, seed, bar)
+    )
 }
 
 /// [`optimize`] over the `N` variables of `space`.
