@@ -120,6 +120,31 @@ where
     )
 }
 
+/// [`minimize_fallible_observed`] started from `start` (inside the box) instead
+/// of a random point ([`Dts::starting_at`]): the refinement of a known design.
+pub fn minimize_fallible_from<F, E, O, const N: usize>(
+    f: F,
+    lower: [f64; N],
+    upper: [f64; N],
+    start: [f64; N],
+    options: &DriverOptions,
+    seed: u64,
+    observer: O,
+) -> Result<DtsOutcome<N>, ParamError>
+where
+    F: Fn(&[f64; N]) -> Result<f64, E> + Sync,
+    O: FnMut(u64, &[f64; N], f64),
+{
+    let dts = HostDts::<N>::with_seed(lower, upper, options.config, seed)?.starting_at(start)?;
+    drive(
+        dts,
+        |x| f(x).unwrap_or(f64::INFINITY),
+        lower,
+        options,
+        observer,
+    )
+}
+
 /// [`minimize`] that also calls `observer(index, point, value)` for every
 /// evaluation, in the order the points were asked (`index` counts from 1; the
 /// value is as returned by `f`, before non-finite values are replaced).
@@ -129,13 +154,28 @@ pub fn minimize_observed<F, O, const N: usize>(
     upper: [f64; N],
     options: &DriverOptions,
     seed: u64,
+    observer: O,
+) -> Result<DtsOutcome<N>, ParamError>
+where
+    F: Fn(&[f64; N]) -> f64 + Sync,
+    O: FnMut(u64, &[f64; N], f64),
+{
+    let dts = HostDts::<N>::with_seed(lower, upper, options.config, seed)?;
+    drive(dts, f, lower, options, observer)
+}
+
+/// The loop: `dts` to its end, each batch evaluated (in parallel when asked).
+fn drive<F, O, const N: usize>(
+    mut dts: HostDts<N>,
+    f: F,
+    lower: [f64; N],
+    options: &DriverOptions,
     mut observer: O,
 ) -> Result<DtsOutcome<N>, ParamError>
 where
     F: Fn(&[f64; N]) -> f64 + Sync,
     O: FnMut(u64, &[f64; N], f64),
 {
-    let mut dts = HostDts::<N>::with_seed(lower, upper, options.config, seed)?;
     let mut points: Vec<[f64; N]> = Vec::with_capacity(N + 2);
     let mut values: Vec<f64> = Vec::with_capacity(N + 2);
     let mut index = 0u64;

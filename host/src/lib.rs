@@ -16,6 +16,7 @@
 //!   closed pipe cannot break;
 //! - [`progress`]: progress bars on a terminal's standard error, one labelled
 //!   line per concurrent job (handed down by the command line);
+//! - [`cpu_time`]: the process's CPU time, every thread, for the cost of a stage;
 //! - [`config`]: the TOML configuration over the built-in defaults, validated;
 //! - [`models`]: the model registry — configuration × model × design → a model with
 //!   its integrator; objectives, the cached baseline, streamed time series;
@@ -30,8 +31,9 @@
 //! - [`dts_driver`], [`constrained`], [`pareto`], [`dtsbench`]: the core's DTS
 //!   driven in parallel batches; constraints as feasibility first; Pareto fronts,
 //!   their knee and ε-constraint levels; DTS on the classical test functions;
-//! - [`study`], [`reproduce`]: the paper's parameter study, optimizations, Table I
-//!   and Fig. 4 (computation only);
+//! - [`study`], [`reproduce`]: the paper's parameter study, optimizations (of
+//!   one model, or multi-fidelity through a cheap one), Table I and Fig. 4
+//!   (computation only);
 //! - [`plot`], [`report`]: SVG plots; Markdown/CSV/JSON rendering of every document;
 //! - [`cli`]: the `hemopt` command line, one file per command (parse → call the
 //!   domain → render).
@@ -41,6 +43,7 @@
 pub mod cli;
 pub mod config;
 pub mod constrained;
+pub mod cpu_time;
 pub mod design;
 pub mod dts_driver;
 pub mod dtsbench;

@@ -7,9 +7,9 @@ use hemopt_core::objective::improvement_percent;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::config::{Config, Method};
-use crate::error::{design_context, integrator_hint, HemoptError, SpeedAt};
-use crate::models::{self, ModelKind};
+use crate::config::Config;
+use crate::error::{design_context, HemoptError};
+use crate::models::ModelKind;
 use crate::progress::{Bar, Progress};
 use crate::study::{self, Influence, StudyCurve, StudySettings};
 
@@ -107,21 +107,8 @@ fn stage(progress: &Progress, text: &str) {
     progress.note(&format!("reproduce: {text}"));
 }
 
-/// What to change when an integration fails, in the configuration's words.
-pub fn hint(cfg: &Config) -> Option<String> {
-    let ic = &cfg.integrator;
-    Some(integrator_hint(
-        matches!(ic.method, Method::Rk4),
-        ic.rtol,
-        ic.h_max_s,
-        ic.rk4_step_s,
-    ))
-}
-
-/// The configured run-up, to give the engine speed of a failure.
-fn run_up_at(cfg: &Config) -> Option<SpeedAt> {
-    cfg.run_up.profile().ok().map(SpeedAt)
-}
+pub use crate::study::hint;
+use crate::study::run_up_at;
 
 /// The parameter study settings for `cfg`.
 pub fn study_settings(cfg: &Config) -> StudySettings {
@@ -228,18 +215,7 @@ pub fn table1(
             if *m == 1 {
                 Ok(d.objective)
             } else {
-                let dr = space.point("design", &d.ratios)?;
-                let e = models::evaluate(cfg, ModelKind::Full, &dr).map_err(|e| {
-                    e.in_run(
-                        format!(
-                            "model No. 1 with the design of model No. {m}, {}",
-                            design_context(&space, &d.ratios)
-                        ),
-                        run_up_at(cfg),
-                        hint(cfg),
-                    )
-                })?;
-                Ok(e.objective)
+                study::reference_objective(cfg, study::ObjectiveKind::Paper, &space, *m, &d.ratios)
             }
         })
         .inspect(|_| bar.inc())

@@ -155,6 +155,18 @@ impl<R: Real, const N: usize, const L: usize, const V: usize, const K: usize, G:
         Ok(dts)
     }
 
+    /// The same search started from `start` (design coordinates, inside the box)
+    /// instead of its random start point: how a caller refines a known design
+    /// (a DTS run over a small box round it). Only a machine that has not asked a
+    /// point yet can be given a start; a start outside the box or a machine
+    /// already running is an error (field `dts.start`).
+    pub fn starting_at(mut self, start: [R; N]) -> Result<Self, ParamError> {
+        // The evaluations already made: none allowed.
+        ParamError::check("dts.start", self.round.evals as f64, 0.0, 0.0, false)?;
+        self.explore.x.x = self.space.normalised("dts.start", &start)?;
+        Ok(self)
+    }
+
     /// The next point to evaluate, [`Ask::Wait`] when the outstanding values are
     /// needed first, or [`Ask::Done`].
     pub fn ask(&mut self) -> Ask<R, N> {

@@ -11,7 +11,7 @@
 //!
 //! The box is mapped to `[0, 1]^n`; every length below is in those units.
 //!
-//! 1. **Start**: one uniform random point.
+//! 1. **Start**: one uniform random point, or the caller's ([`Dts::starting_at`]).
 //! 2. **Main loop** (`main_iterations` times):
 //!    - **exploration**, `inner_iterations` steps from the current point `x`:
 //!      one trial point per coordinate, `x ± δ_i e_i`, δ_i a random step in

@@ -80,6 +80,22 @@ impl<R: Real, const N: usize> Space<R, N> {
         })
     }
 
+    /// The normalised point of the design point `x`, which must lie in the box
+    /// (`field` names it in the error).
+    pub fn normalised(&self, field: &'static str, x: &[R; N]) -> Result<[R; N], ParamError> {
+        let mut z = [R::ZERO; N];
+        for ((zi, &xi), ((&l, &u), &s)) in z.iter_mut().zip(x.iter()).zip(
+            self.lower
+                .iter()
+                .zip(self.upper.iter())
+                .zip(self.scale.iter()),
+        ) {
+            ParamError::check(field, xi.to_f64(), l.to_f64(), u.to_f64(), false)?;
+            *zi = clamp01((xi - l) / s);
+        }
+        Ok(z)
+    }
+
     /// The design point of the normalised point `z`, inside the box.
     pub fn design(&self, z: &[R; N]) -> [R; N] {
         let mut out = [R::ZERO; N];

@@ -309,6 +309,33 @@ fn target_value_stops_the_run() {
 }
 
 #[test]
+fn a_given_start_is_the_first_point_and_is_checked() {
+    let t = testfns::by_name("branin").unwrap();
+    let (lo, hi) = bounds::<2>(t);
+    let cfg = DtsConfig::<f64>::for_dimension(2);
+    let start = [9.0, 2.5];
+    let mut dts = D64::<2>::with_seed(lo, hi, cfg, 3)
+        .unwrap()
+        .starting_at(start)
+        .unwrap();
+    let mut pts = Vec::new();
+    drive(&mut dts, |x| t.value(x), |x, _| pts.push(*x));
+    let first = pts[0];
+    assert!((first[0] - start[0]).abs() < 1e-12 && (first[1] - start[1]).abs() < 1e-12);
+    // The run without the start begins elsewhere and both respect the budget.
+    let (_, free) = run64::<2>("branin", 3, cfg);
+    assert_ne!(free[0], pts[0]);
+    let e = D64::<2>::with_seed(lo, hi, cfg, 3)
+        .unwrap()
+        .starting_at([hi[0] + 1.0, 2.5])
+        .unwrap_err();
+    assert_eq!(e.field, "dts.start");
+    let mut running = D64::<2>::with_seed(lo, hi, cfg, 3).unwrap();
+    assert!(matches!(running.ask(), Ask::Point(_)));
+    assert_eq!(running.starting_at(start).unwrap_err().field, "dts.start");
+}
+
+#[test]
 fn invalid_boxes_and_parameters_are_rejected() {
     let cfg = DtsConfig::<f64>::for_dimension(2);
     let e = Dts::<f64, 2>::with_seed([0.0, 1.0], [1.0, 1.0], cfg, 0).unwrap_err();

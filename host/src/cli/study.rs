@@ -1,6 +1,8 @@
 //! `hemopt study params`: the parameter study of Fig. 3; `hemopt study duty`:
-//! every duty of the mount at once. Each is published into one folder as a set
-//! with its `manifest.json`.
+//! every duty of the mount at once; `hemopt study fidelity`: the
+//! multi-fidelity strategy against plain DTS and the transfer
+//! (`docs/multifidelity.md`). Each is published into one folder as a set with
+//! its `manifest.json`.
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -8,7 +10,7 @@ use std::path::PathBuf;
 use clap::{Args, Subcommand};
 use serde_json::json;
 
-use super::{work, Ctx};
+use super::{args, work, Ctx};
 use crate::error::HemoptError;
 use crate::output::stdout::{emit, emit_json};
 use crate::output::Stage;
@@ -50,6 +52,21 @@ pub enum StudyKind {
         #[arg(long, allow_hyphen_values = true, value_parser = super::args::whole)]
         budget: Option<u64>,
     },
+    /// Multi-fidelity optimization against plain DTS in model No. 1 and the
+    /// transfer from models No. 2 and 3, over several seeds.
+    Fidelity {
+        /// Output directory.
+        #[arg(long, default_value = "hemopt-out", allow_hyphen_values = true)]
+        out: PathBuf,
+        /// Shorter run-up and smaller budgets (reproduce.quick_*), 2 seeds
+        /// unless --seeds says otherwise.
+        #[arg(long)]
+        quick: bool,
+        /// Seeds reproduce.seed, reproduce.seed + 1, …: how many (default 10;
+        /// 2 with --quick).
+        #[arg(long, allow_hyphen_values = true, value_parser = args::whole)]
+        seeds: Option<u64>,
+    },
 }
 
 /// Run `hemopt study`.
@@ -62,6 +79,72 @@ pub fn run(ctx: &Ctx, a: &StudyArgs) -> Result<(), HemoptError> {
             seed,
             budget,
         } => duty(ctx, out, *quick, *seed, *budget),
+        StudyKind::Fidelity { out, quick, seeds } => fidelity(ctx, out, *quick, *seeds),
+    }
+}
+
+fn fidelity(
+    ctx: &Ctx,
+    out: &std::path::Path,
+    quick: bool,
+    seeds: Option<u64>,
+) -> Result<(), HemoptError> {
+    let cfg = if quick {
+        ctx.cfg.quick()
+    } else {
+        ctx.cfg.clone()
+    };
+    let default = if quick { 2 } else { 10 };
+    let seeds = args::count_in("--seeds", seeds.unwrap_or(default), 1, 1000)?;
+    ctx.admit(&work::fidelity_study(&cfg, seeds))?;
+    let command = format!(
+        "hemopt study fidelity{} --seeds {seeds}",
+        if quick { " --quick" } else { "" }
+    );
+    let mut stage = Stage::folder("--out", out, &command, &crate::report::fidelity::names())?;
+    let settings = crate::study::fidelity::compare::FidelityStudySettings {
+        objective: crate::study::ObjectiveKind::Paper,
+        seeds,
+        first_seed: cfg.reproduce.seed,
+        progress: ctx.progress(),
+    };
+    let study = crate::study::fidelity::compare::fidelity_study(&cfg, &settings).map_err(|e| {
+        e.in_run(
+            "multi-fidelity study (models No. 1, 2 and 3 on the run-up)".into(),
+            crate::study::run_up_at(&cfg),
+            crate::reproduce::hint(&cfg),
+        )
+    })?;
+    for (name, bytes) in crate::report::fidelity::files(&study, &command)? {
+        stage.write(&name, &bytes)?;
+    }
+    stage.publish()?;
+    if ctx.json {
+        emit_json(&json!({
+            "out": out.display().to_string(),
+            "rows": study.rows,
+            "seeds": study.seeds,
+        }))
+    } else {
+        let mut s =
+            String::from("strategy        model  mean improvement (%)  worst (%)  mean CPU (s)\n");
+        for r in &study.rows {
+            let _ = writeln!(
+                s,
+                "{:<15} {:>5}  {:>20.2}  {:>9.2}  {:>12.1}",
+                r.strategy,
+                r.model,
+                r.mean_improvement_percent,
+                r.worst_improvement_percent,
+                r.mean_cpu_s
+            );
+        }
+        let _ = writeln!(
+            s,
+            "wrote fidelity.json, fidelity.csv, fidelity.svg and fidelity.md to {}",
+            out.display()
+        );
+        emit(&s)
     }
 }
 

@@ -337,6 +337,33 @@ pub fn reproduce(cfg: &Config) -> Work {
         .plus(evaluations(cfg, ModelKind::Single, b + 1.0))
 }
 
+/// A multi-fidelity run: the cheap search and model No. 1's budget, each with
+/// its baseline.
+pub fn multi_fidelity(cfg: &Config, o: &crate::study::fidelity::FidelityOptions) -> Work {
+    evaluations(cfg, o.via, o.cheap_budget as f64 + 1.0).plus(evaluations(
+        cfg,
+        ModelKind::Full,
+        o.budget as f64 + 1.0,
+    ))
+}
+
+/// `hemopt study fidelity` under `cfg` (already `--quick` where asked) over
+/// `seeds` seeds: per seed plain DTS in model No. 1, and each cheap search with
+/// its transfer and refinement.
+pub fn fidelity_study(cfg: &Config, seeds: u64) -> Work {
+    let b = cfg.reproduce.budget as f64;
+    let one = |via| {
+        multi_fidelity(
+            cfg,
+            &crate::study::fidelity::FidelityOptions::new(cfg, via, 0),
+        )
+    };
+    evaluations(cfg, ModelKind::Full, b + 1.0)
+        .plus(one(ModelKind::Powertrain))
+        .plus(one(ModelKind::Single))
+        .times(seeds as f64)
+}
+
 /// Measured cost of one dynamic-stiffness cycle (64 samples, Rosenbrock 2(3)
 /// at rtol 1e-6 on the mount alone): CPU seconds (`dynstiff --amplitude-mm 1`,
 /// 715 cycles in 4.2 s).

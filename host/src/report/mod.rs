@@ -13,6 +13,7 @@
 //!   Markdown, CSV, SVG, JSON);
 //! - [`duty`]: every duty of the mount at once (the Pareto front, the dynamic
 //!   stiffness of its designs, the report);
+//! - [`fidelity`]: the multi-fidelity study (JSON, CSV, SVG, Markdown);
 //! - [`csv`]: CSV documents of numbers;
 //! - [`reproduction_files`]: every document of `hemopt reproduce` as one set.
 
@@ -21,6 +22,7 @@ pub mod csv;
 pub mod design;
 pub mod duty;
 pub mod dynstiff;
+pub mod fidelity;
 pub mod fig3;
 pub mod fig4;
 pub mod fit;

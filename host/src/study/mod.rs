@@ -1,13 +1,19 @@
 //! The paper's studies: the optimization of each model (Section IV, here), the
 //! steady state at constant speed ([`steady`]), the parameter study of Fig. 3
 //! (Section III, [`params`]) and the run-up curves of Fig. 4 (Section V,
-//! [`runup`]); beyond the paper, every duty of the mount at once ([`duty`]). Table I and the whole reproduction are `reproduce`.
+//! [`runup`]); beyond the paper, every duty of the mount at once ([`duty`]);
+//! what a search minimizes ([`objective`]); the multi-fidelity strategy and its
+//! comparison with plain DTS and the transfer ([`fidelity`]). Table I and the
+//! whole reproduction are `reproduce`.
 
 pub mod duty;
+pub mod fidelity;
+pub mod objective;
 pub mod params;
 pub mod runup;
 pub mod steady;
 
+pub use objective::ObjectiveKind;
 pub use params::{
     parameter_study, scaled_parameter, study_parameter_key, Infeasible, Influence, StudyCurve,
     StudyOutcome, StudySettings, STUDY_PARAMETERS,
@@ -19,11 +25,50 @@ use hemopt_core::objective::improvement_percent;
 use serde::Serialize;
 
 use crate::config::design::with_dimension;
-use crate::config::{Config, DesignSpace};
+use crate::config::{Config, DesignSpace, Method};
 use crate::dts_driver::{minimize_fallible_observed, DriverOptions};
-use crate::error::HemoptError;
-use crate::models::{self, ModelKind};
+use crate::error::{design_context, integrator_hint, HemoptError, SpeedAt};
+use crate::models::ModelKind;
 use crate::progress::Bar;
+
+/// What to change when an integration fails, in the configuration's words.
+pub fn hint(cfg: &Config) -> Option<String> {
+    let ic = &cfg.integrator;
+    Some(integrator_hint(
+        matches!(ic.method, Method::Rk4),
+        ic.rtol,
+        ic.h_max_s,
+        ic.rk4_step_s,
+    ))
+}
+
+/// The configured run-up, to give the engine speed of a failure.
+pub fn run_up_at(cfg: &Config) -> Option<SpeedAt> {
+    cfg.run_up.profile().ok().map(SpeedAt)
+}
+
+/// The objective in model No. 1 (the reference) of the design `ratios` found
+/// in model No. `from`: the paper's transfer (Table I). A failure names the
+/// design and where it came from.
+pub fn reference_objective(
+    cfg: &Config,
+    objective: ObjectiveKind,
+    space: &DesignSpace,
+    from: u8,
+    ratios: &[f64],
+) -> Result<f64, HemoptError> {
+    let d = space.point("design", ratios)?;
+    objective.evaluate(cfg, ModelKind::Full, &d).map_err(|e| {
+        e.in_run(
+            format!(
+                "model No. 1 with the design of model No. {from}, {}",
+                design_context(space, ratios)
+            ),
+            run_up_at(cfg),
+            hint(cfg),
+        )
+    })
+}
 
 /// A design with its objective and improvement over the baseline.
 #[derive(Debug, Clone, Serialize, PartialEq)]
@@ -69,11 +114,23 @@ pub fn optimize(
     seed: u64,
     bar: &Bar,
 ) -> Result<OptimizeReport, HemoptError> {
+    optimize_with(cfg, kind, ObjectiveKind::Paper, budget, seed, bar)
+}
+
+/// [`optimize`] for the objective `objective`.
+pub fn optimize_with(
+    cfg: &Config,
+    kind: ModelKind,
+    objective: ObjectiveKind,
+    budget: u64,
+    seed: u64,
+    bar: &Bar,
+) -> Result<OptimizeReport, HemoptError> {
     let space = cfg.design_space()?;
     space.check_box(&cfg.hem)?;
     with_dimension!(
         space.len(),
-        optimize_in(cfg, &space, kind, budget, seed, bar)
+        optimize_in(cfg, &space, kind, objective, budget, seed, bar)
     )
 }
 
@@ -82,18 +139,19 @@ fn optimize_in<const N: usize>(
     cfg: &Config,
     space: &DesignSpace,
     kind: ModelKind,
+    objective: ObjectiveKind,
     budget: u64,
     seed: u64,
     bar: &Bar,
 ) -> Result<OptimizeReport, HemoptError> {
-    let base = models::evaluate(cfg, kind, &space.baseline())?.objective;
+    let base = objective.evaluate(cfg, kind, &space.baseline())?;
     bar.baseline(base);
     let mut opts = DriverOptions::for_dimension(N);
     opts.config.budget = budget;
     let d_min = opts.config.d_min;
     let f = |x: &[f64; N]| -> Result<f64, HemoptError> {
         let d = space.point("design", x)?;
-        Ok(models::evaluate(cfg, kind, &d)?.objective)
+        objective.evaluate(cfg, kind, &d)
     };
     let (lo, hi) = (space.lower(), space.upper());
     let lower: [f64; N] = std::array::from_fn(|i| lo.get(i).copied().unwrap_or(f64::NAN));

@@ -1,0 +1,84 @@
+//! The CPU time of the whole process (every thread, the rayon pool's too), for
+//! the cost of a search stage: user plus system time from `/proc/self/stat`
+//! (Linux; in clock ticks of `USER_HZ` = 100 per second, so 10 ms resolution).
+//! Where that file cannot be read, the wall time stands in, and the clock says
+//! so ([`CpuClock::is_wall`]).
+
+use std::time::Instant;
+
+/// Clock ticks per second of `/proc/self/stat` (`USER_HZ`, fixed by the
+/// kernel's interface on Linux).
+const USER_HZ: f64 = 100.0;
+
+/// User plus system CPU time of this process so far (s), if readable.
+pub fn process_cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // The command name (field 2) is in parentheses and may hold spaces: the
+    // fields counted here start after its closing parenthesis, at field 3.
+    let rest = stat.get(stat.rfind(')')? + 1..)?;
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    let ticks = |k: usize| fields.get(k)?.parse::<u64>().ok();
+    // utime is field 14, stime field 15.
+    let (utime, stime) = (ticks(14 - 3)?, ticks(15 - 3)?);
+    Some((utime + stime) as f64 / USER_HZ)
+}
+
+/// A stopwatch of process CPU time.
+#[derive(Debug, Clone, Copy)]
+pub struct CpuClock {
+    cpu: Option<f64>,
+    wall: Instant,
+}
+
+impl CpuClock {
+    /// Start now.
+    pub fn start() -> Self {
+        CpuClock {
+            cpu: process_cpu_seconds(),
+            wall: Instant::now(),
+        }
+    }
+
+    /// Process CPU seconds since [`CpuClock::start`] (wall seconds when the CPU
+    /// time cannot be read).
+    pub fn seconds(&self) -> f64 {
+        match (self.cpu, process_cpu_seconds()) {
+            (Some(a), Some(b)) => (b - a).max(0.0),
+            _ => self.wall.elapsed().as_secs_f64(),
+        }
+    }
+
+    /// The CPU time could not be read: [`CpuClock::seconds`] is wall time.
+    pub fn is_wall(&self) -> bool {
+        self.cpu.is_none()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+
+    #[test]
+    fn cpu_time_grows_with_work_and_never_falls() {
+        let clock = CpuClock::start();
+        let mut last = clock.seconds();
+        assert!(last >= 0.0);
+        let mut x = 0u64;
+        let t = Instant::now();
+        // Busy work until the clock moves (a tick is 10 ms of CPU), at most 10 s.
+        while clock.seconds() <= 0.0 && t.elapsed().as_secs_f64() < 10.0 {
+            for _ in 0..100_000 {
+                x = x.wrapping_mul(6364136223846793005).wrapping_add(1);
+            }
+            let now = clock.seconds();
+            assert!(now >= last, "the clock went back");
+            last = now;
+        }
+        std::hint::black_box(x);
+        assert!(
+            clock.seconds() > 0.0,
+            "10 s of busy work showed no CPU time"
+        );
+    }
+}
