@@ -13,7 +13,8 @@
 //!   [`Model`](system::Model) (what an objective observes) traits;
 //! - [`linalg`]: fixed-size dense LU with partial pivoting;
 //! - [`hem`]: the mount of seed eqs. (1)–(9) and their analytic partial derivatives:
-//!   validated parameters, fluid state, forces on the upper end and on the base;
+//!   validated parameters, fluid state, forces on the upper end and on the base, and
+//!   the mount's block of a Rosenbrock matrix solved along its sparsity;
 //! - [`excitation`]: engine-order forcing of eq. (11) over a speed profile (speed,
 //!   crank angle, speed rate, fade-in);
 //! - [`ode`]: RK4, Dormand–Prince 5(4) and one Rosenbrock engine (Ros23, Rodas4 with
