@@ -11,9 +11,10 @@
 //! descent direction divides differences by their largest magnitude; non-finite
 //! values are its worst) stays finite. No penalty weight is tuned.
 //!
-//! The violation is evaluated first and the objective only for a feasible point:
-//! where the constraint is cheap (a static deflection) and the objective is not (a
-//! run-up simulation), an infeasible trial costs nothing.
+//! An infeasible point's value does not need its objective: where the constraint is
+//! cheap (a static deflection) and the objective is not (a run-up simulation), a
+//! caller checks the constraint first and an infeasible trial costs nothing (the
+//! duty study, `study/duty.rs`, does).
 
 /// Every feasible value lies below it; infeasible values start at it (2^500 ≈ 3.3e150,
 /// so `CEILING·(1 + v)` is finite for every violation `v` below 1e150).
@@ -56,19 +57,6 @@ pub fn decode(value: f64) -> Decoded {
     }
 }
 
-/// The value of a point whose violation is `violation()` and, only if that is zero,
-/// whose objective is `objective()`; an `Err` of either is returned as it is.
-pub fn evaluate<E>(
-    violation: impl FnOnce() -> Result<f64, E>,
-    objective: impl FnOnce() -> Result<f64, E>,
-) -> Result<f64, E> {
-    let v = violation()?;
-    if v > 0.0 || !v.is_finite() {
-        return Ok(feasibility_first(f64::NAN, v));
-    }
-    Ok(feasibility_first(objective()?, 0.0))
-}
-
 /// The violation of constraints `g_i(x) ≤ 0`, each divided by its scale
 /// (`Σ max(0, g_i)/s_i`, dimensionless).
 pub fn violation(constraints: &[(f64, f64)]) -> f64 {
@@ -106,19 +94,7 @@ mod tests {
     }
 
     #[test]
-    fn the_objective_is_not_evaluated_for_an_infeasible_point() {
-        let mut called = false;
-        let v: Result<f64, ()> = evaluate(
-            || Ok(0.5),
-            || {
-                called = true;
-                Ok(1.0)
-            },
-        );
-        assert!(!called);
-        assert_eq!(decode(v.unwrap_or(0.0)), Decoded::Infeasible(0.5));
-        let f: Result<f64, ()> = evaluate(|| Ok(0.0), || Ok(2.0));
-        assert_eq!(f, Ok(2.0));
+    fn the_violation_sums_each_excess_over_its_scale() {
         assert_eq!(violation(&[(-1.0, 1.0), (2.0, 4.0), (3.0, 1.0)]), 3.5);
     }
 }

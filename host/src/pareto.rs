@@ -51,16 +51,17 @@ pub fn front(cands: &[Candidate]) -> Vec<usize> {
         }
     }
     idx = kept;
-    idx.sort_by(|&a, &b| {
-        cands[a]
-            .objectives
-            .iter()
-            .zip(&cands[b].objectives)
-            .map(|(x, y)| x.total_cmp(y))
-            .find(|o| o.is_ne())
-            .unwrap_or(std::cmp::Ordering::Equal)
-    });
+    idx.sort_by(|&a, &b| lexicographic(&cands[a].objectives, &cands[b].objectives));
     idx
+}
+
+/// The order of two vectors by their first differing entry (`f64::total_cmp`).
+pub fn lexicographic(a: &[f64], b: &[f64]) -> std::cmp::Ordering {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| x.total_cmp(y))
+        .find(|o| o.is_ne())
+        .unwrap_or(std::cmp::Ordering::Equal)
 }
 
 /// The knee of a front (indices into `cands`, as [`front`] returns): the member

@@ -268,6 +268,19 @@ impl DesignSpace {
     pub fn upper(&self) -> Vec<f64> {
         self.vars.iter().map(|v| v.upper).collect()
     }
+    /// The box as the arrays a search of `N` variables takes, lower and upper (NaN
+    /// past the last variable: a caller dispatches on [`len`](Self::len) first).
+    pub fn box_arrays<const N: usize>(&self) -> ([f64; N], [f64; N]) {
+        let at = |i: usize, upper: bool| {
+            self.vars
+                .get(i)
+                .map_or(f64::NAN, |v| if upper { v.upper } else { v.lower })
+        };
+        (
+            std::array::from_fn(|i| at(i, false)),
+            std::array::from_fn(|i| at(i, true)),
+        )
+    }
     /// `K_r,C_1,I_i,R_i,C_b`: the symbols, in order.
     pub fn symbols(&self) -> String {
         let s: Vec<&str> = self.vars.iter().map(|v| v.spec.symbol).collect();

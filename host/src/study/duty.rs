@@ -14,8 +14,7 @@
 //!
 //! A design is feasible when every mount's static deflection (weight and drive
 //! torque, `[vehicle.static_check]`) is within its travel; an infeasible design is
-//! not simulated (its static check comes first, as [`crate::constrained::evaluate`]
-//! does). The front is traced by the ε-constraint method
+//! not simulated (its static check comes first). The front is traced by the ε-constraint method
 //! ([`crate::pareto`]): for each level ε, DTS minimises the run-up ratio subject to
 //! the static travel and to the worse of the two low-speed ratios being at most ε
 //! (feasibility first, [`crate::constrained`]); ε = ∞ is the paper's problem, and
@@ -37,7 +36,7 @@ use crate::error::HemoptError;
 use crate::models::baseline::duty_baseline;
 use crate::models::duty::{evaluate_duty, Duty, DutyMeasures, DutyPlan};
 use crate::models::{self, ModelKind};
-use crate::pareto::{epsilon_violation, front, knee, Candidate};
+use crate::pareto::{epsilon_violation, front, knee, lexicographic, Candidate};
 use crate::progress::Bar;
 
 /// How the study runs.
@@ -305,9 +304,7 @@ fn study_in<const N: usize>(
 ) -> Result<DutyStudy, HemoptError> {
     let p = plans(cfg)?;
     let memo = Mutex::new(Memo::default());
-    let (lo, hi) = (space.lower(), space.upper());
-    let lower: [f64; N] = std::array::from_fn(|i| lo.get(i).copied().unwrap_or(f64::NAN));
-    let upper: [f64; N] = std::array::from_fn(|i| hi.get(i).copied().unwrap_or(f64::NAN));
+    let (lower, upper) = space.box_arrays::<N>();
     let mut opts = DriverOptions::for_dimension(N);
     opts.config.budget = settings.budget;
     let mut runs = Vec::with_capacity(settings.levels.len());
@@ -323,14 +320,7 @@ fn study_in<const N: usize>(
     }
     let memo = memo.into_inner().unwrap_or_default();
     let mut designs: Vec<DutyDesign> = memo.seen.into_values().collect();
-    designs.sort_by(|a, b| {
-        a.ratios
-            .iter()
-            .zip(&b.ratios)
-            .map(|(x, y)| x.total_cmp(y))
-            .find(|o| o.is_ne())
-            .unwrap_or(std::cmp::Ordering::Equal)
-    });
+    designs.sort_by(|a, b| lexicographic(&a.ratios, &b.ratios));
     let index: HashMap<Vec<u64>, usize> = designs
         .iter()
         .enumerate()

@@ -153,9 +153,7 @@ fn optimize_in<const N: usize>(
         let d = space.point("design", x)?;
         objective.evaluate(cfg, kind, &d)
     };
-    let (lo, hi) = (space.lower(), space.upper());
-    let lower: [f64; N] = std::array::from_fn(|i| lo.get(i).copied().unwrap_or(f64::NAN));
-    let upper: [f64; N] = std::array::from_fn(|i| hi.get(i).copied().unwrap_or(f64::NAN));
+    let (lower, upper) = space.box_arrays::<N>();
     let out = minimize_fallible_observed(f, lower, upper, &opts, seed, |done, _, j| {
         bar.evaluated(done, j)
     })?;
