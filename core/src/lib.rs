@@ -19,8 +19,8 @@
 //!   crank angle, speed rate, fade-in);
 //! - [`ode`]: RK4, Dormand–Prince 5(4) and one Rosenbrock engine (Ros23, Rodas4 with
 //!   dense output) over a linear-solve trait, with shared step control;
-//! - [`single`]: model No. 3, a mass on one mount, eq. (10), its structured solve and
-//!   the ECU integrator;
+//! - [`single`]: model No. 3, a mass on one mount, eq. (10), on a still or a moving
+//!   base, its structured solve and the ECU integrator;
 //! - [`objective`]: streaming band-limited mean square and the sampling loop;
 //! - [`comfort`]: the ISO 2631-1 `W_k` weighting of seated vertical acceleration,
 //!   a streaming filter of the objective's second-order sections;

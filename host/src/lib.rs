@@ -8,9 +8,10 @@
 //!
 //! - [`engine`]: the V-4 engine's excitation coefficients of eq. (11) from geometry;
 //! - [`road`]: the road under model No. 1's wheels: an ISO 8608 random profile
-//!   and a discrete obstacle, read as each tyre's displacement and its rate;
+//!   and a discrete obstacle, read as each tyre's displacement and its rate; and
+//!   model No. 1's body motion on it, recorded, the base of models No. 2 and 3;
 //! - [`vehicle`]: models No. 1 and No. 2 (structure, dynamics, analytic Jacobian and
-//!   the structured Rosenbrock solve);
+//!   the structured Rosenbrock solve; model No. 2 on a moving base);
 //! - [`error`]: the host's error type, exit statuses and messages in the user's terms;
 //! - [`output`]: output files staged, locked and published whole; stdout that a
 //!   closed pipe cannot break;
@@ -19,7 +20,8 @@
 //! - [`cpu_time`]: the process's CPU time, every thread, for the cost of a stage;
 //! - [`config`]: the TOML configuration over the built-in defaults, validated;
 //! - [`models`]: the model registry — configuration × model × design → a model with
-//!   its integrator; objectives, the cached baseline, streamed time series;
+//!   its integrator; objectives, the cached baseline, streamed time series; the
+//!   duties of model No. 1 and the low-speed duties of models No. 2 and No. 3;
 //! - [`design`]: designs in the user's terms (each variable named, with its
 //!   physical value and unit, and the bound it sits on); the `[hem]` values a
 //!   model does not use, refused;

@@ -326,6 +326,18 @@ fn cases() -> Vec<Case> {
             "--model 1",
         ),
         cli(
+            "unknown objective",
+            &["optimize", "--model", "3", "--objective", "comfort"],
+            "--objective",
+            "two-duty",
+        ),
+        cli(
+            "unknown objective of the fidelity study",
+            &["study", "fidelity", "--quick", "--objective", ""],
+            "--objective",
+            "paper, two-duty",
+        ),
+        cli(
             "cheap model without multi-fidelity",
             &["optimize", "--model", "1", "--via", "3"],
             "--via",

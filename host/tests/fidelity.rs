@@ -221,9 +221,13 @@ fn quick_fidelity_study_writes_the_table_and_its_invariants_hold() {
     let csv = std::fs::read_to_string(fid.join("fidelity.csv")).unwrap();
     assert_eq!(
         csv.lines().next().unwrap(),
-        "strategy,model,objective,seeds,mean_improvement_percent,worst_improvement_percent,mean_cpu_s"
+        "strategy,model,objective,seeds,mean_improvement_percent,worst_improvement_percent,mean_cpu_s,failed_seeds"
     );
     assert_eq!(csv.lines().count(), 6);
+    // On the paper's objective every design meets the problem.
+    for line in csv.lines().skip(1) {
+        assert_eq!(line.rsplit(',').next(), Some("0"), "{line}");
+    }
     assert!(std::fs::read_to_string(fid.join("fidelity.svg"))
         .unwrap()
         .starts_with("<svg"));

@@ -84,4 +84,70 @@ fn the_quick_duty_study_writes_a_front_of_feasible_non_dominated_designs() {
     assert!(svg.contains("Pareto front"));
     let stiff = std::fs::read_to_string(dir.path().join("duty/stiffness.csv")).unwrap();
     assert!(stiff.lines().any(|l| l.starts_with("knee,")));
+    models_csv_answers_the_paper_s_question(
+        &std::fs::read_to_string(dir.path().join("duty/models.csv")).unwrap(),
+    );
+    assert!(report.contains("The paper's question under every duty"));
+}
+
+/// `models.csv`: every model on both problems; model No. 1's own rows are the
+/// reference of the shares; each flag agrees with the numbers beside it.
+fn models_csv_answers_the_paper_s_question(text: &str) {
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| *h == name)
+            .unwrap_or_else(|| panic!("{name}"))
+    };
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let pairs: Vec<(&str, &str)> = rows.iter().map(|r| (r[0], r[1])).collect();
+    assert_eq!(
+        pairs,
+        [
+            ("1", "paper"),
+            ("1", "two-duty"),
+            ("2", "paper"),
+            ("2", "two-duty"),
+            ("3", "paper"),
+            ("3", "two-duty")
+        ]
+    );
+    let num = |r: &[&str], name: &str| -> f64 { r[col(name)].parse().unwrap() };
+    let own_runup = |problem: &str| {
+        num(
+            rows.iter()
+                .find(|r| r[0] == "1" && r[1] == problem)
+                .unwrap(),
+            "runup_improvement_percent",
+        )
+    };
+    for r in &rows {
+        let found = !r[col("k_r")].is_empty();
+        if !found {
+            assert_eq!(r[col("meets_problem_in_model_1")], "false", "{r:?}");
+            continue;
+        }
+        let runup = num(r, "runup_improvement_percent");
+        let share = num(r, "share_of_model_1_percent");
+        assert!(
+            (share - 100.0 * runup / own_runup(r[1])).abs() < 1e-6 * share.abs().max(1.0),
+            "{r:?}"
+        );
+        if r[0] == "1" {
+            assert_eq!(runup, num(r, "own_runup_improvement_percent"));
+            assert_eq!(r[col("meets_problem_in_model_1")], "true");
+        }
+        if r[1] == "two-duty" {
+            // Neither low-speed ratio above 1 in model No. 1: neither improvement below 0.
+            let low_ok = num(r, "idle_improvement_percent") >= 0.0
+                && num(r, "road_improvement_percent") >= 0.0;
+            assert_eq!(
+                r[col("meets_problem_in_model_1")] == "true",
+                low_ok,
+                "{r:?}"
+            );
+        }
+    }
 }

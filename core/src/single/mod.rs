@@ -6,6 +6,13 @@
 //! Eq. (10): `m ẍ_e = F(t) − K_r x_e − C_r ẋ_e − (A_m − A_b) P_1 − (A_p − (A_m − A_b)) P_b`.
 //! Output: the force transmitted to the ground, eq. (7).
 //!
+//! **Base motion** (`docs/model.md` §21): the paper's base stands still. A base
+//! that moves ([`BaseMotion`], the body under the engine on a road) is taken in
+//! the mount's own frame: `x_e` stays the compression (the mass's displacement
+//! relative to the base), so eq. (10) gains the inertial force of the moving frame,
+//! `m ẍ_e = F(t) + m ü_b − …` with `ü_b` the base's upward acceleration, and the
+//! fluid, the rubber and eq. (7) see the relative motion as before.
+//!
 //! The model's analytic Jacobian comes from the mount's partial derivatives
 //! ([`HemParams::fluid_derivatives_and_partials`]); [`SingleSolve`] (`solve.rs`)
 //! solves its Rosenbrock systems by structured elimination. Model No. 3 on an ECU
@@ -47,13 +54,36 @@ pub const SINGLE_STATE_NAMES: [&str; SINGLE_STATES] = [
     HEM_STATE_NAMES[6],
 ];
 
-/// Model No. 3. Fields are private: a model that exists is valid.
+/// A prescribed vertical motion of model No. 3's base.
+pub trait BaseMotion<R: Real> {
+    /// The base's upward acceleration (m/s²) and its rate (m/s³) at `t` (s).
+    fn acceleration(&self, t: R) -> (R, R);
+}
+
+/// A base that stands still: the paper's model No. 3.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct StillBase;
+
+impl<R: Real> BaseMotion<R> for StillBase {
+    fn acceleration(&self, _t: R) -> (R, R) {
+        (R::ZERO, R::ZERO)
+    }
+}
+
+impl<R: Real, B: BaseMotion<R> + ?Sized> BaseMotion<R> for &B {
+    fn acceleration(&self, t: R) -> (R, R) {
+        (**self).acceleration(t)
+    }
+}
+
+/// Model No. 3 on the base `B`. Fields are private: a model that exists is valid.
 #[derive(Debug, Clone, Copy)]
-pub struct SingleMount<R: Real> {
+pub struct SingleMount<R: Real, B = StillBase> {
     hem: HemParams<R>,
     mass: R,
     forcing: OrderCoeffs<R>,
     profile: SpeedProfile<R>,
+    base: B,
 }
 
 /// `f(t, y)` of model No. 3 with everything its Jacobian needs.
@@ -63,7 +93,7 @@ pub struct Linearization<R: Real> {
     pub f: [R; SINGLE_STATES],
     /// The mount's partial derivatives.
     pub fluid: FluidPartials<R>,
-    /// `∂v̇/∂t = (dF/dt)/m` (m/s³).
+    /// `∂v̇/∂t = (dF/dt)/m + d(ü_b)/dt` (m/s³).
     pub dv_dt: R,
 }
 
@@ -89,9 +119,23 @@ impl<R: Real> SingleMount<R> {
             mass,
             forcing,
             profile,
+            base: StillBase,
         })
     }
 
+    /// The same model on the moving base `base`.
+    pub fn on_base<B: BaseMotion<R>>(self, base: B) -> SingleMount<R, B> {
+        SingleMount {
+            hem: self.hem,
+            mass: self.mass,
+            forcing: self.forcing,
+            profile: self.profile,
+            base,
+        }
+    }
+}
+
+impl<R: Real, B: BaseMotion<R>> SingleMount<R, B> {
     /// The mount.
     pub fn hem(&self) -> &HemParams<R> {
         &self.hem
@@ -133,10 +177,22 @@ impl<R: Real> SingleMount<R> {
         [x_ref * frac, v_ref * frac, f0, f1, f2, f3, f4, f5, f6]
     }
 
-    /// Eq. (10) with the mount's eqs. (1)–(6) for the excitation force `force` (N).
-    fn eval(&self, force: R, y: &[R; SINGLE_STATES], ds: &[R; HEM_STATES]) -> [R; SINGLE_STATES] {
+    /// The base.
+    pub fn base(&self) -> &B {
+        &self.base
+    }
+
+    /// Eq. (10) with the mount's eqs. (1)–(6) for the excitation force `force` (N)
+    /// and the base's upward acceleration `base_acc` (m/s²).
+    fn eval(
+        &self,
+        force: R,
+        base_acc: R,
+        y: &[R; SINGLE_STATES],
+        ds: &[R; HEM_STATES],
+    ) -> [R; SINGLE_STATES] {
         let [x, v, ..] = *y;
-        let a = (force - self.hem.upper_force(&Self::fluid(y), x, v)) / self.mass;
+        let a = (force - self.hem.upper_force(&Self::fluid(y), x, v)) / self.mass + base_acc;
         let [d0, d1, d2, d3, d4, d5, d6] = *ds;
         [v, a, d0, d1, d2, d3, d4, d5, d6]
     }
@@ -162,17 +218,18 @@ impl<R: Real> SingleMount<R> {
                 .fluid_derivatives_and_partials(&s, v, &mut ds, &mut lin.fluid);
         }
         let (force, rate) = self.forcing.value_and_rate(&self.profile.phase(t));
-        lin.f = self.eval(force, y, &ds);
-        lin.dv_dt = rate / self.mass;
+        let (base_acc, base_jerk) = self.base.acceleration(t);
+        lin.f = self.eval(force, base_acc, y, &ds);
+        lin.dv_dt = rate / self.mass + base_jerk;
     }
 }
 
-impl<R: Real> System<R, SINGLE_STATES> for SingleMount<R> {
+impl<R: Real, B: BaseMotion<R>> System<R, SINGLE_STATES> for SingleMount<R, B> {
     fn rhs(&self, t: R, y: &[R; SINGLE_STATES], dydt: &mut [R; SINGLE_STATES]) {
         let [_, v, ..] = *y;
         let mut ds = [R::ZERO; HEM_STATES];
         self.hem.fluid_derivatives(&Self::fluid(y), v, &mut ds);
-        *dydt = self.eval(self.force(t), y, &ds);
+        *dydt = self.eval(self.force(t), self.base.acceleration(t).0, y, &ds);
     }
 
     fn jacobian(
@@ -193,7 +250,7 @@ impl<R: Real> System<R, SINGLE_STATES> for SingleMount<R> {
     }
 }
 
-impl<R: Real> Model<R, SINGLE_STATES> for SingleMount<R> {
+impl<R: Real, B: BaseMotion<R>> Model<R, SINGLE_STATES> for SingleMount<R, B> {
     fn output(&self, _t: R, y: &[R; SINGLE_STATES]) -> R {
         self.transmitted_force(y)
     }

@@ -10,7 +10,7 @@
 //! the factors are checked for zero and non-finite values. Written here (not taken
 //! from a crate) because it is this model's own sparsity, allocation-free.
 
-use super::{Linearization, SingleMount, SINGLE_STATES};
+use super::{BaseMotion, Linearization, SingleMount, SINGLE_STATES};
 use crate::error::OdeError;
 use crate::hem::{P_1, P_2, P_B, Q_B, Q_D, Q_I, X_D};
 use crate::ode::LinearSolve;
@@ -51,7 +51,7 @@ pub struct Partials<R: Real> {
 impl<R: Real> Partials<R> {
     /// The entries of model `m`'s Jacobian from its linearization: eq. (10)'s row
     /// from `K_r`, `C_r` and `∂F_u/∂s`, the fluid rows from the mount's partials.
-    pub fn of(m: &SingleMount<R>, lin: &Linearization<R>) -> Self {
+    pub fn of<B: BaseMotion<R>>(m: &SingleMount<R, B>, lin: &Linearization<R>) -> Self {
         let raw = m.hem().raw();
         let inv_m = R::ONE / m.mass();
         let d = &lin.fluid.ds_ds;
@@ -206,9 +206,9 @@ impl<R: Real> SingleSolve<R> {
     /// then only those that depend on the state
     /// (`HemParams::fluid_derivatives_and_varying_partials`: in the rows of `Q_b`,
     /// `Q_i` and `Q_d`).
-    fn linearize(
+    fn linearize<B: BaseMotion<R>>(
         &mut self,
-        m: &SingleMount<R>,
+        m: &SingleMount<R, B>,
         t: R,
         y: &[R; SINGLE_STATES],
         dfdt: &mut [R; SINGLE_STATES],
@@ -232,10 +232,12 @@ impl<R: Real> SingleSolve<R> {
     }
 }
 
-impl<R: Real> LinearSolve<R, SINGLE_STATES, SingleMount<R>> for SingleSolve<R> {
+impl<R: Real, B: BaseMotion<R>> LinearSolve<R, SINGLE_STATES, SingleMount<R, B>>
+    for SingleSolve<R>
+{
     fn jacobian(
         &mut self,
-        sys: &SingleMount<R>,
+        sys: &SingleMount<R, B>,
         t: R,
         y: &[R; SINGLE_STATES],
         dfdt: &mut [R; SINGLE_STATES],
@@ -246,7 +248,7 @@ impl<R: Real> LinearSolve<R, SINGLE_STATES, SingleMount<R>> for SingleSolve<R> {
 
     fn rhs_and_jacobian(
         &mut self,
-        sys: &SingleMount<R>,
+        sys: &SingleMount<R, B>,
         t: R,
         y: &[R; SINGLE_STATES],
         f: &mut [R; SINGLE_STATES],
@@ -261,7 +263,7 @@ impl<R: Real> LinearSolve<R, SINGLE_STATES, SingleMount<R>> for SingleSolve<R> {
         self.primed = false;
     }
 
-    fn factor(&mut self, _sys: &SingleMount<R>, gamma: R) -> bool {
+    fn factor(&mut self, _sys: &SingleMount<R, B>, gamma: R) -> bool {
         match Self::factors(&self.p, gamma) {
             Some(f) => {
                 self.f = f;
@@ -271,7 +273,7 @@ impl<R: Real> LinearSolve<R, SINGLE_STATES, SingleMount<R>> for SingleSolve<R> {
         }
     }
 
-    fn solve(&self, _sys: &SingleMount<R>, b: &mut [R; SINGLE_STATES]) {
+    fn solve(&self, _sys: &SingleMount<R, B>, b: &mut [R; SINGLE_STATES]) {
         let [b0, b1, b2, b3, b4, b5, b6, b7, b8] = *b;
         let (f, p) = (&self.f, &self.p);
         let g = f.g;

@@ -136,7 +136,7 @@ pub(super) fn duty_of(text: Option<&str>, kind: models::ModelKind) -> Result<Dut
         return Err(super::args::input(
             "--duty",
             format!(
-                "{} needs --model 1 (the vehicle on its road, with a driver's seat); model No. {} has the run-up only",
+                "{} needs --model 1 (the vehicle on its road, with a driver's seat); model No. {} meets the low-speed duties on model No. 1's body in `optimize --objective two-duty` and `study duty`",
                 duty.name(),
                 kind.number()
             ),

@@ -34,6 +34,11 @@ pub struct OptimizeArgs {
     /// The cheap model of `--strategy multi-fidelity`: 2 or 3 (default 2).
     #[arg(long, allow_hyphen_values = true)]
     pub via: Option<i64>,
+    /// What is minimized: `paper` (the run-up objective) or `two-duty` (the
+    /// run-up ratio with neither the idle nor the road duty worse than the
+    /// baseline's, and the static travel; `docs/model.md` §20–21).
+    #[arg(long, default_value = "paper", allow_hyphen_values = true)]
+    pub objective: String,
 }
 
 /// The cheap model of a multi-fidelity run, `None` for plain DTS: `--strategy`
@@ -78,6 +83,7 @@ pub fn run(ctx: &Ctx, a: &OptimizeArgs) -> Result<(), HemoptError> {
     let cfg = &ctx.cfg;
     let kind = args::model(a.model)?;
     let via = strategy(a, kind)?;
+    let objective = crate::study::ObjectiveKind::parse("--objective", &a.objective)?;
     crate::design::check_applies(cfg, kind)?;
     if let Some(v) = via {
         crate::design::check_applies(cfg, v)?;
@@ -101,11 +107,16 @@ pub fn run(ctx: &Ctx, a: &OptimizeArgs) -> Result<(), HemoptError> {
     };
     let (r, fidelity) = match via {
         None => {
-            ctx.admit(&work::evaluations(cfg, kind, budget as f64 + 1.0))?;
+            ctx.admit(&work::evaluations_of(
+                cfg,
+                kind,
+                objective,
+                budget as f64 + 1.0,
+            ))?;
             let bar = ctx
                 .progress()
-                .optimization(kind.number(), budget, kind.objective_unit());
-            let r = crate::study::optimize(cfg, kind, budget, seed, &bar)
+                .optimization(kind.number(), budget, objective.unit(kind));
+            let r = crate::study::optimize_with(cfg, kind, objective, budget, seed, &bar)
                 .map_err(|e| context(e, format!("optimizing model No. {}", kind.number())))?;
             drop(bar);
             (r, None)
@@ -113,6 +124,7 @@ pub fn run(ctx: &Ctx, a: &OptimizeArgs) -> Result<(), HemoptError> {
         Some(v) => {
             let mut o = crate::study::fidelity::FidelityOptions::new(cfg, v, seed);
             o.budget = budget;
+            o.objective = objective;
             ctx.admit(&work::multi_fidelity(cfg, &o))?;
             let f =
                 crate::study::fidelity::multi_fidelity(cfg, &o, &ctx.progress()).map_err(|e| {
@@ -125,7 +137,7 @@ pub fn run(ctx: &Ctx, a: &OptimizeArgs) -> Result<(), HemoptError> {
         }
     };
     check_baseline(r.model, r.baseline_objective)?;
-    let unit = kind.objective_unit();
+    let unit = objective.unit(kind);
     let vars = crate::design::describe(cfg, kind, &space, &r.global.ratios);
     let statics =
         crate::modes::statics::check_model(cfg, kind, &space.point("design", &r.global.ratios)?)

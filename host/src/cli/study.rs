@@ -66,6 +66,10 @@ pub enum StudyKind {
         /// 2 with --quick).
         #[arg(long, allow_hyphen_values = true, value_parser = args::whole)]
         seeds: Option<u64>,
+        /// What every search minimizes: `paper` or `two-duty` (as `optimize
+        /// --objective`).
+        #[arg(long, default_value = "paper", allow_hyphen_values = true)]
+        objective: String,
     },
 }
 
@@ -79,7 +83,12 @@ pub fn run(ctx: &Ctx, a: &StudyArgs) -> Result<(), HemoptError> {
             seed,
             budget,
         } => duty(ctx, out, *quick, *seed, *budget),
-        StudyKind::Fidelity { out, quick, seeds } => fidelity(ctx, out, *quick, *seeds),
+        StudyKind::Fidelity {
+            out,
+            quick,
+            seeds,
+            objective,
+        } => fidelity(ctx, out, *quick, *seeds, objective),
     }
 }
 
@@ -88,7 +97,9 @@ fn fidelity(
     out: &std::path::Path,
     quick: bool,
     seeds: Option<u64>,
+    objective: &str,
 ) -> Result<(), HemoptError> {
+    let objective = crate::study::ObjectiveKind::parse("--objective", objective)?;
     let cfg = if quick {
         ctx.cfg.quick()
     } else {
@@ -96,21 +107,25 @@ fn fidelity(
     };
     let default = if quick { 2 } else { 10 };
     let seeds = args::count_in("--seeds", seeds.unwrap_or(default), 1, 1000)?;
-    ctx.admit(&work::fidelity_study(&cfg, seeds))?;
+    ctx.admit(&work::fidelity_study(&cfg, seeds, objective))?;
     let command = format!(
-        "hemopt study fidelity{} --seeds {seeds}",
-        if quick { " --quick" } else { "" }
+        "hemopt study fidelity{} --seeds {seeds} --objective {}",
+        if quick { " --quick" } else { "" },
+        objective.name()
     );
     let mut stage = Stage::folder("--out", out, &command, &crate::report::fidelity::names())?;
     let settings = crate::study::fidelity::compare::FidelityStudySettings {
-        objective: crate::study::ObjectiveKind::Paper,
+        objective,
         seeds,
         first_seed: cfg.reproduce.seed,
         progress: ctx.progress(),
     };
     let study = crate::study::fidelity::compare::fidelity_study(&cfg, &settings).map_err(|e| {
         e.in_run(
-            "multi-fidelity study (models No. 1, 2 and 3 on the run-up)".into(),
+            format!(
+                "multi-fidelity study (models No. 1, 2 and 3, the {} objective)",
+                objective.name()
+            ),
             crate::study::run_up_at(&cfg),
             crate::reproduce::hint(&cfg),
         )
@@ -206,7 +221,7 @@ fn duty(
     seed: Option<u64>,
     budget: Option<u64>,
 ) -> Result<(), HemoptError> {
-    use crate::study::duty::{duty_study, quick_config, seconds_per_design, DutySettings};
+    use crate::study::duty::{duty_study, quick_config, DutySettings};
     let cfg = if quick {
         quick_config(&ctx.cfg)
     } else {
@@ -221,12 +236,15 @@ fn duty(
     if let Some(b) = budget {
         settings.budget = super::args::count_in("--budget", b, 1, 1_000_000)?;
     }
-    let runs = (settings.levels.len() as u64 * settings.budget) as f64;
+    // Model No. 1's levels, then models No. 2 and No. 3 on the two problems of
+    // the paper's question (counted as model No. 1's work: an upper bound).
+    let searches = settings.levels.len() + 2 * crate::study::duty_models::PROBLEMS.len();
+    let runs = (searches as u64 * settings.budget) as f64;
     ctx.admit(&work::simulations(
         &cfg,
         crate::models::ModelKind::Full,
         runs,
-        seconds_per_design(&cfg),
+        work::two_duty_seconds(&cfg),
         "use --quick, lower --budget, or shorten the run-up, idle and road runs",
     ))?;
     let mut command = format!("hemopt study duty --seed {seed}");
@@ -239,10 +257,10 @@ fn duty(
     let mut stage = Stage::folder("--out", out, &command, &crate::report::duty::names())?;
     let bar = ctx
         .progress()
-        .count("duty study (model No. 1)", runs as u64, "designs");
+        .count("duty study (models No. 1, 2, 3)", runs as u64, "designs");
     let study = duty_study(&cfg, &settings, &bar).map_err(|e| {
         e.in_run(
-            "duty study (model No. 1: run-up, idle, road)".into(),
+            "duty study (run-up, idle, road)".into(),
             None,
             crate::reproduce::hint(&cfg),
         )
@@ -272,6 +290,7 @@ fn duty(
             "front": study.front.iter().map(|&i| row(Some(i))).collect::<Vec<_>>(),
             "sub_problems": study.sub_problems,
             "simulated": study.simulated,
+            "models": study.models,
         }))
     } else {
         let mut s = String::new();
@@ -288,11 +307,32 @@ fn duty(
         };
         line(&mut s, "paper-style optimum:", study.paper);
         line(&mut s, "knee of the front:", study.knee);
+        for r in &study.models {
+            if r.model == 1 {
+                continue;
+            }
+            let _ = match r.own {
+                None => writeln!(
+                    s,
+                    "model No. {} on the {} problem: no feasible design found in its own model",
+                    r.model, r.problem
+                ),
+                Some(_) => writeln!(
+                    s,
+                    "model No. {} on the {} problem: {:.1} % of model No. 1's run-up improvement in model No. 1 ({})",
+                    r.model,
+                    r.problem,
+                    r.share_of_full_percent,
+                    if r.meets_problem_in_full { "meets it there" } else { "fails it there" }
+                ),
+            };
+        }
         let _ = writeln!(
             s,
-            "{} designs on the front of {} simulated; wrote pareto.csv, pareto.svg, stiffness.csv, stiffness.svg, report.md to {}",
+            "{} designs on the front of {} simulated in model No. 1; wrote {} to {}",
             study.front.len(),
             study.simulated,
+            crate::report::duty::names().join(", "),
             out.display()
         );
         emit(&s)

@@ -21,6 +21,7 @@
 use crate::config::{Config, Method};
 use crate::error::{num, HemoptError};
 use crate::models::ModelKind;
+use crate::study::ObjectiveKind;
 
 /// The default ceiling (CPU-hours of the reference machine): a full
 /// `reproduce` on the defaults is about 0.1 of it.
@@ -296,15 +297,42 @@ pub fn run_up_seconds(cfg: &Config) -> f64 {
     cfg.run_up.t_settle_s + cfg.run_up.t_ramp_s
 }
 
+/// The low-speed runs' step rate as a share of the run-up's, an upper bound
+/// (measured on model No. 1 at the defaults, `docs/performance.md`: idle 2.1 k
+/// steps per simulated second, road 1.0 k, the run-up 7.7 k: 0.27 and 0.13).
+const LOW_SPEED_RATE_SHARE: f64 = 0.35;
+
+/// Run-up-equivalent simulated time of one two-duty evaluation (s): the run-up,
+/// then the idle and road runs at their lower step rate.
+pub fn two_duty_seconds(cfg: &Config) -> f64 {
+    let low = cfg.idle.settle_s + cfg.idle.duration_s + cfg.road.settle_s + cfg.road.duration_s;
+    run_up_seconds(cfg) + LOW_SPEED_RATE_SHARE * low
+}
+
 /// `n` objective evaluations of `kind` on the run-up.
 pub fn evaluations(cfg: &Config, kind: ModelKind, n: f64) -> Work {
-    simulations(
-        cfg,
-        kind,
-        n,
-        run_up_seconds(cfg),
-        "shorten the run-up (run_up.t_ramp_s), lower the budget, or loosen that setting",
-    )
+    evaluations_of(cfg, kind, ObjectiveKind::Paper, n)
+}
+
+/// `n` evaluations of `objective` in `kind`: the run-up, and for the two-duty
+/// objective the idle and road runs as well.
+pub fn evaluations_of(cfg: &Config, kind: ModelKind, objective: ObjectiveKind, n: f64) -> Work {
+    match objective {
+        ObjectiveKind::Paper => simulations(
+            cfg,
+            kind,
+            n,
+            run_up_seconds(cfg),
+            "shorten the run-up (run_up.t_ramp_s), lower the budget, or loosen that setting",
+        ),
+        ObjectiveKind::TwoDuty => simulations(
+            cfg,
+            kind,
+            n,
+            two_duty_seconds(cfg),
+            "shorten the run-up, idle and road runs, lower the budget, or loosen that setting",
+        ),
+    }
 }
 
 /// The parameter study of Fig. 3 under `cfg` (already `--quick` where asked):
@@ -340,25 +368,25 @@ pub fn reproduce(cfg: &Config) -> Work {
 /// A multi-fidelity run: the cheap search and model No. 1's budget, each with
 /// its baseline.
 pub fn multi_fidelity(cfg: &Config, o: &crate::study::fidelity::FidelityOptions) -> Work {
-    evaluations(cfg, o.via, o.cheap_budget as f64 + 1.0).plus(evaluations(
+    evaluations_of(cfg, o.via, o.objective, o.cheap_budget as f64 + 1.0).plus(evaluations_of(
         cfg,
         ModelKind::Full,
+        o.objective,
         o.budget as f64 + 1.0,
     ))
 }
 
 /// `hemopt study fidelity` under `cfg` (already `--quick` where asked) over
-/// `seeds` seeds: per seed plain DTS in model No. 1, and each cheap search with
+/// `seeds` seeds on `objective`: per seed plain DTS in model No. 1, and each cheap search with
 /// its transfer and refinement.
-pub fn fidelity_study(cfg: &Config, seeds: u64) -> Work {
+pub fn fidelity_study(cfg: &Config, seeds: u64, objective: ObjectiveKind) -> Work {
     let b = cfg.reproduce.budget as f64;
     let one = |via| {
-        multi_fidelity(
-            cfg,
-            &crate::study::fidelity::FidelityOptions::new(cfg, via, 0),
-        )
+        let mut o = crate::study::fidelity::FidelityOptions::new(cfg, via, 0);
+        o.objective = objective;
+        multi_fidelity(cfg, &o)
     };
-    evaluations(cfg, ModelKind::Full, b + 1.0)
+    evaluations_of(cfg, ModelKind::Full, objective, b + 1.0)
         .plus(one(ModelKind::Powertrain))
         .plus(one(ModelKind::Single))
         .times(seeds as f64)

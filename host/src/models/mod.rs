@@ -11,11 +11,14 @@
 //!   once per configuration;
 //! - [`series`]: time series of any model, streamed row by row;
 //! - [`duty`]: model No. 1 under each duty of the mount (run-up, idle, road,
-//!   idle on the road) and its ride-comfort and shake measures.
+//!   idle on the road) and its ride-comfort and shake measures;
+//! - [`reduced`]: models No. 2 and No. 3 under the low-speed duties, the road
+//!   reaching them through their base as model No. 1's body moved on it.
 
 pub mod baseline;
 pub mod duty;
 pub mod integrator;
+pub mod reduced;
 pub mod series;
 
 use hemopt_core::excitation::{OrderCoeffs, SpeedProfile};

@@ -2,7 +2,8 @@
 //! the paper-style optimum, one row per design), `pareto.svg` (every design
 //! evaluated, the front, the knee, the baseline and the paper-style optimum),
 //! `stiffness.csv`/`stiffness.svg` (the dynamic stiffness of the baseline, the knee
-//! and the paper-style optimum) and `report.md`.
+//! and the paper-style optimum), `models.csv` and `report.md` (with the paper's
+//! question under every duty, `duty_models.rs`).
 
 use std::fmt::Write as _;
 
@@ -22,6 +23,7 @@ pub fn names() -> Vec<String> {
         "pareto.svg",
         "stiffness.csv",
         "stiffness.svg",
+        "models.csv",
         "report.md",
     ]
     .map(String::from)
@@ -109,12 +111,14 @@ pub fn files(
     });
     let stiffness_csv = csv_records(&stiff_hdr, stiff_rows)?;
     let stiffness_svg = render_svg(&stiffness_panels(curves))?.into_bytes();
+    let models_csv = super::duty_models::csv(space, &s.models)?;
     let md = markdown(cfg, space, s, command).into_bytes();
     Ok(vec![
         ("pareto.csv".into(), pareto_csv),
         ("pareto.svg".into(), pareto_svg),
         ("stiffness.csv".into(), stiffness_csv),
         ("stiffness.svg".into(), stiffness_svg),
+        ("models.csv".into(), models_csv),
         ("report.md".into(), md),
     ])
 }
@@ -213,7 +217,7 @@ fn stiffness_panels(curves: &[StiffnessCurve]) -> Vec<Panel> {
 fn markdown(cfg: &Config, space: &DesignSpace, s: &DutyStudy, command: &str) -> String {
     let b = &s.baseline;
     let mut m = String::new();
-    let _ = writeln!(m, "# Every duty of the mount (model No. 1)\n");
+    let _ = writeln!(m, "# Every duty of the mount\n");
     let _ = writeln!(m, "Made by `{command}`.\n");
     let _ = writeln!(
         m,
@@ -236,7 +240,7 @@ fn markdown(cfg: &Config, space: &DesignSpace, s: &DutyStudy, command: &str) -> 
     );
     let _ = writeln!(
         m,
-        "## Sub-problems (ε-constraint on the worse low-speed ratio)\n"
+        "## Sub-problems of model No. 1 (ε-constraint on the worse low-speed ratio)\n"
     );
     let _ = writeln!(
         m,
@@ -269,7 +273,9 @@ fn markdown(cfg: &Config, space: &DesignSpace, s: &DutyStudy, command: &str) -> 
             }
         }
     }
-    let _ = writeln!(m, "\n## The designs that matter\n");
+    let _ = writeln!(m);
+    m.push_str(&super::duty_models::markdown(&s.models));
+    let _ = writeln!(m, "## The designs that matter (model No. 1)\n");
     for (role, d) in rows(s) {
         if role == "front" {
             continue;
@@ -292,7 +298,7 @@ fn markdown(cfg: &Config, space: &DesignSpace, s: &DutyStudy, command: &str) -> 
         }
         let _ = writeln!(m);
     }
-    let _ = writeln!(m, "## The front\n");
+    let _ = writeln!(m, "## The front (model No. 1)\n");
     let _ = writeln!(
         m,
         "| ratios | run-up (%) | idle (%) | road (%) | static (mm) |"

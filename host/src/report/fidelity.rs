@@ -47,7 +47,11 @@ fn share(a: f64, b: f64) -> f64 {
 /// The Markdown report; `command` made it.
 pub fn markdown(s: &FidelityStudy, command: &str) -> String {
     let mut m = String::new();
-    let _ = writeln!(m, "# Multi-fidelity optimization against plain DTS\n");
+    let objective = s.rows.first().map_or("paper", |r| r.objective);
+    let _ = writeln!(
+        m,
+        "# Multi-fidelity optimization against plain DTS (the {objective} objective)\n"
+    );
     let _ = writeln!(
         m,
         "Made by `{command}`: seeds {}; plain DTS and each cheap search {} evaluations, \
@@ -67,12 +71,21 @@ pub fn markdown(s: &FidelityStudy, command: &str) -> String {
             "user + system, every thread"
         }
     );
+    if objective == "two-duty" {
+        let _ = writeln!(
+            m,
+            "The two-duty objective: the run-up's improvement with neither the idle nor \
+             the road duty worse than the baseline's and the static travel kept, all in \
+             model No. 1 (`docs/model.md` §20–21). A design that does not meet them there \
+             improves nothing (0 %: the baseline is kept) and is counted under *failed*.\n"
+        );
+    }
     let p = plain(s);
     let _ = writeln!(
         m,
-        "| strategy | model | seeds | mean improvement (%) | worst improvement (%) | mean CPU (s) | share of plain's mean improvement (%) | share of plain's CPU (%) |"
+        "| strategy | model | seeds | failed | mean improvement (%) | worst improvement (%) | mean CPU (s) | share of plain's mean improvement (%) | share of plain's CPU (%) |"
     );
-    let _ = writeln!(m, "|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(m, "|---|---|---|---|---|---|---|---|---|");
     for r in &s.rows {
         let (qi, qc) = p.map_or((f64::NAN, f64::NAN), |p| {
             (
@@ -82,10 +95,11 @@ pub fn markdown(s: &FidelityStudy, command: &str) -> String {
         });
         let _ = writeln!(
             m,
-            "| {} | {} | {} | {:.2} | {:.2} | {:.1} | {:.2} | {:.1} |",
+            "| {} | {} | {} | {} | {:.2} | {:.2} | {:.1} | {:.2} | {:.1} |",
             r.strategy,
             r.model,
             r.seeds,
+            r.failed_seeds,
             r.mean_improvement_percent,
             r.worst_improvement_percent,
             r.mean_cpu_s,
@@ -122,16 +136,17 @@ pub fn markdown(s: &FidelityStudy, command: &str) -> String {
     let _ = writeln!(m, "\n## Every run\n");
     let _ = writeln!(
         m,
-        "| strategy | model | seed | improvement (%) | CPU (s) | model-No.-1 evaluations | cheap-model evaluations |"
+        "| strategy | model | seed | meets the problem | improvement (%) | CPU (s) | model-No.-1 evaluations | cheap-model evaluations |"
     );
-    let _ = writeln!(m, "|---|---|---|---|---|---|---|");
+    let _ = writeln!(m, "|---|---|---|---|---|---|---|---|");
     for r in &s.runs {
         let _ = writeln!(
             m,
-            "| {} | {} | {} | {:.2} | {:.1} | {} | {} |",
+            "| {} | {} | {} | {} | {:.2} | {:.1} | {} | {} |",
             r.strategy,
             r.model,
             r.seed,
+            if r.meets_problem { "yes" } else { "**no**" },
             r.improvement_percent,
             r.cpu_s,
             r.model1_evaluations,
@@ -152,6 +167,7 @@ pub fn csv(s: &FidelityStudy) -> Result<Vec<u8>, HemoptError> {
             "mean_improvement_percent",
             "worst_improvement_percent",
             "mean_cpu_s",
+            "failed_seeds",
         ],
         s.rows.iter().map(|r| {
             vec![
@@ -162,6 +178,7 @@ pub fn csv(s: &FidelityStudy) -> Result<Vec<u8>, HemoptError> {
                 field(r.mean_improvement_percent),
                 field(r.worst_improvement_percent),
                 field(r.mean_cpu_s),
+                r.failed_seeds.to_string(),
             ]
         }),
     )

@@ -12,7 +12,8 @@
 //! - [`fit`]: the mount fitted to measured dynamic stiffness (`[hem]` TOML,
 //!   Markdown, CSV, SVG, JSON);
 //! - [`duty`]: every duty of the mount at once (the Pareto front, the dynamic
-//!   stiffness of its designs, the report);
+//!   stiffness of its designs, the report) and, in [`duty_models`], the paper's
+//!   question under every duty;
 //! - [`fidelity`]: the multi-fidelity study (JSON, CSV, SVG, Markdown);
 //! - [`csv`]: CSV documents of numbers;
 //! - [`reproduction_files`]: every document of `hemopt reproduce` as one set.
@@ -21,6 +22,7 @@ pub mod campbell;
 pub mod csv;
 pub mod design;
 pub mod duty;
+pub mod duty_models;
 pub mod dynstiff;
 pub mod fidelity;
 pub mod fig3;

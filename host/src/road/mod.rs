@@ -2,7 +2,8 @@
 //! ISO 8608 ([`iso8608`]), a discrete obstacle ([`obstacle`]), the `[road]`
 //! table ([`config`]), and what the vehicle reads of them: [`WheelInput`], the
 //! road displacement under each tyre and its rate at a time (eq. (12)'s `x_t`,
-//! `docs/model.md` §19).
+//! `docs/model.md` §19); and [`body`], the body's motion recorded from model No. 1
+//! on a road, the base of models No. 2 and No. 3 there (§21).
 //!
 //! The vehicle drives at a constant speed `v` along two tracks, left and right.
 //! A front wheel is at road position `x = v t`, a rear wheel a wheelbase `L`
@@ -11,6 +12,7 @@
 //! (`sin²`, the fade-in of eq. (11) along the road), plus the obstacle where it
 //! lies on that side.
 
+pub mod body;
 pub mod config;
 pub mod iso8608;
 pub mod obstacle;

@@ -27,6 +27,7 @@ use std::sync::Mutex;
 
 use serde::Serialize;
 
+use super::duty_models::{compare, ModelOutcome, PROBLEMS};
 use crate::config::design::with_dimension;
 use crate::config::{Config, DesignSpace};
 use crate::constrained::{decode, feasibility_first, Decoded};
@@ -34,7 +35,8 @@ use crate::dts_driver::{minimize_fallible_observed, DriverOptions};
 use crate::dynstiff::{DynStiffPoint, DynStiffSettings};
 use crate::error::HemoptError;
 use crate::models::baseline::duty_baseline;
-use crate::models::duty::{evaluate_duty, Duty, DutyMeasures, DutyPlan};
+use crate::models::duty::{evaluate_duty, Duty, DutyPlan, MountMotion};
+use crate::models::reduced::{evaluate_reduced_duty, ReducedBase};
 use crate::models::{self, ModelKind};
 use crate::pareto::{epsilon_violation, front, knee, lexicographic, Candidate};
 use crate::progress::Bar;
@@ -78,17 +80,6 @@ pub fn quick_config(cfg: &Config) -> Config {
     c.road.settle_s = c.road.settle_s.min(1.0);
     c.road.duration_s = c.road.duration_s.min(2.0);
     c
-}
-
-/// Simulated time of one design's three runs (s), for the work estimate.
-pub fn seconds_per_design(cfg: &Config) -> f64 {
-    let r = &cfg.run_up;
-    r.t_settle_s
-        + r.t_ramp_s
-        + cfg.idle.settle_s
-        + cfg.idle.duration_s
-        + cfg.road.settle_s
-        + cfg.road.duration_s
 }
 
 /// The baseline design's measures, the reference of every ratio.
@@ -166,54 +157,111 @@ pub struct DutyStudy {
     pub knee: Option<usize>,
     /// The paper-style optimum: the feasible design of the best run-up (index).
     pub paper: Option<usize>,
-    /// Designs simulated (each: run-up, idle and road).
+    /// Designs simulated in model No. 1 (each: run-up, idle and road).
     pub simulated: u64,
+    /// Each model's answer to the paper's and the two-duty problem, checked in
+    /// model No. 1 (`duty_models.rs`).
+    pub models: Vec<ModelOutcome>,
 }
 
-/// The two low-speed plans and the baseline.
-struct Plans {
+/// The two low-speed plans and the references of one model's ratios.
+pub(super) struct Plans {
+    kind: ModelKind,
     idle: DutyPlan,
-    road: DutyPlan,
-    base: DutyBaseline,
+    pub(super) road: DutyPlan,
+    /// The base of models No. 2 and No. 3 on the road (none for model No. 1).
+    body: Option<ReducedBase>,
+    /// The baseline's run-up objective, idle measure and road shake in this model.
+    refs: [f64; 3],
+    /// Model No. 1's baseline, in the user's terms.
+    pub(super) base: DutyBaseline,
 }
 
 /// The shake of a road run: the RMS over the mounts of each one's RMS motion (mm).
-pub fn shake_mm(m: &DutyMeasures) -> f64 {
-    let n = m.mounts.len().max(1) as f64;
-    (m.mounts.iter().map(|x| x.rms_mm * x.rms_mm).sum::<f64>() / n).sqrt()
+pub fn shake_mm(mounts: &[MountMotion]) -> f64 {
+    let n = mounts.len().max(1) as f64;
+    (mounts.iter().map(|x| x.rms_mm * x.rms_mm).sum::<f64>() / n).sqrt()
 }
 
-fn plans(cfg: &Config) -> Result<Plans, HemoptError> {
+/// The idle measure (model No. 1: the seat's `W_k` RMS, m/s²; models No. 2 and
+/// No. 3: the transmitted force's, N) and the road shake (mm) of `design`.
+fn low_speed(
+    cfg: &Config,
+    kind: ModelKind,
+    idle: &DutyPlan,
+    road: &DutyPlan,
+    body: Option<&ReducedBase>,
+    design: &(dyn hemopt_core::hem::Design<f64> + Sync),
+) -> Result<(f64, f64), HemoptError> {
+    match body {
+        None => {
+            let (i, r) = rayon::join(
+                || evaluate_duty(cfg, idle, design),
+                || evaluate_duty(cfg, road, design),
+            );
+            Ok((i?.measures.objective(), shake_mm(&r?.measures.mounts)))
+        }
+        Some(b) => {
+            let (i, r) = rayon::join(
+                || evaluate_reduced_duty(cfg, kind, idle, b, design),
+                || evaluate_reduced_duty(cfg, kind, road, b, design),
+            );
+            Ok((i?.force_wk_rms_n, shake_mm(&r?.mounts)))
+        }
+    }
+}
+
+/// The plans of model `kind`; models No. 2 and No. 3 feel the road through
+/// `body` (model No. 1's body on it), which they require.
+pub(super) fn plans(
+    cfg: &Config,
+    kind: ModelKind,
+    body: Option<ReducedBase>,
+) -> Result<Plans, HemoptError> {
     let idle = DutyPlan::new(cfg, Duty::Idle)?;
     let road = DutyPlan::new(cfg, Duty::Road)?;
     let space = cfg.design_space()?;
-    let statics = crate::modes::statics::check_model(cfg, ModelKind::Full, &space.baseline())
+    let baseline = space.baseline();
+    let statics = crate::modes::statics::check_model(cfg, ModelKind::Full, &baseline)
         .map_err(HemoptError::Vehicle)?;
     let (static_deflection_mm, travel_limit_mm) = statics
         .map(|s| (s.max_deflection_mm, s.travel_limit_mm))
         .unwrap_or((0.0, f64::INFINITY));
-    let (j0, i0, r0) = (
-        models::baseline::baseline(cfg, ModelKind::Full)?.objective,
-        duty_baseline(cfg, &idle)?.objective(),
-        shake_mm(&duty_baseline(cfg, &road)?),
-    );
+    let j0 = models::baseline::baseline(cfg, kind)?.objective;
+    let (i0, r0) = match kind {
+        ModelKind::Full => (
+            duty_baseline(cfg, &idle)?.objective(),
+            shake_mm(&duty_baseline(cfg, &road)?.mounts),
+        ),
+        ModelKind::Powertrain | ModelKind::Single => {
+            let b = body.as_ref().ok_or_else(|| HemoptError::Input {
+                field: "study duty".into(),
+                message: "models No. 2 and No. 3 need model No. 1's body on the road".into(),
+            })?;
+            low_speed(cfg, kind, &idle, &road, Some(b), &baseline)?
+        }
+    };
+    let body = if kind == ModelKind::Full { None } else { body };
     Ok(Plans {
-        idle,
-        road,
+        kind,
         base: DutyBaseline {
             runup_objective: j0,
-            objective_unit: ModelKind::Full.objective_unit(),
+            objective_unit: kind.objective_unit(),
             idle_seat_wk_rms_m_s2: i0,
             road_shake_rms_mm: r0,
             static_deflection_mm,
             travel_limit_mm,
         },
+        refs: [j0, i0, r0],
+        idle,
+        road,
+        body,
     })
 }
 
 /// Every design evaluated, each once.
 #[derive(Default)]
-struct Memo {
+pub(super) struct Memo {
     seen: HashMap<Vec<u64>, DutyDesign>,
     simulated: u64,
 }
@@ -222,8 +270,8 @@ fn key(x: &[f64]) -> Vec<u64> {
     x.iter().map(|v| v.to_bits()).collect()
 }
 
-/// Measure the design at `x` (from the memo when seen).
-fn measure(
+/// Measure the design at `x` in `p`'s model (from the memo when seen).
+pub(super) fn measure(
     cfg: &Config,
     space: &DesignSpace,
     p: &Plans,
@@ -233,45 +281,51 @@ fn measure(
     if let Some(d) = memo.lock().ok().and_then(|m| m.seen.get(&key(x)).cloned()) {
         return Ok(d);
     }
-    let point = space.point("design", x)?;
-    let statics = crate::modes::statics::check_model(cfg, ModelKind::Full, &point)
-        .map_err(HemoptError::Vehicle)?;
-    let deflection = statics.as_ref().map_or(0.0, |s| s.max_deflection_mm);
-    let feasible = statics.as_ref().is_none_or(|s| s.feasible);
-    let (mut runup, mut idle, mut road) = (f64::NAN, f64::NAN, f64::NAN);
-    if feasible {
-        let (r, (i, s)) = rayon::join(
-            || models::evaluate(cfg, ModelKind::Full, &point),
-            || {
-                rayon::join(
-                    || evaluate_duty(cfg, &p.idle, &point),
-                    || evaluate_duty(cfg, &p.road, &point),
-                )
-            },
-        );
-        runup = r?.objective / p.base.runup_objective;
-        idle = i?.measures.objective() / p.base.idle_seat_wk_rms_m_s2;
-        road = shake_mm(&s?.measures) / p.base.road_shake_rms_mm;
-    }
-    let d = DutyDesign {
-        ratios: x.to_vec(),
-        runup_ratio: runup,
-        idle_ratio: idle,
-        road_ratio: road,
-        static_deflection_mm: deflection,
-        feasible,
-    };
+    let d = measure_design(cfg, p, &space.point("design", x)?, x)?;
     if let Ok(mut m) = memo.lock() {
-        if m.seen.insert(key(x), d.clone()).is_none() && feasible {
+        if m.seen.insert(key(x), d.clone()).is_none() && d.feasible {
             m.simulated += 1;
         }
     }
     Ok(d)
 }
 
+/// Measure `point` (whose ratios are `x`) in `p`'s model: its static check,
+/// then, when feasible, its three ratios.
+pub(super) fn measure_design(
+    cfg: &Config,
+    p: &Plans,
+    point: &(dyn hemopt_core::hem::Design<f64> + Sync),
+    x: &[f64],
+) -> Result<DutyDesign, HemoptError> {
+    let statics =
+        crate::modes::statics::check_model(cfg, p.kind, point).map_err(HemoptError::Vehicle)?;
+    let deflection = statics.as_ref().map_or(0.0, |s| s.max_deflection_mm);
+    let feasible = statics.as_ref().is_none_or(|s| s.feasible);
+    let (mut runup, mut idle, mut road) = (f64::NAN, f64::NAN, f64::NAN);
+    if feasible {
+        let (r, low) = rayon::join(
+            || models::evaluate(cfg, p.kind, point),
+            || low_speed(cfg, p.kind, &p.idle, &p.road, p.body.as_ref(), point),
+        );
+        let (i, s) = low?;
+        runup = r?.objective / p.refs[0];
+        idle = i / p.refs[1];
+        road = s / p.refs[2];
+    }
+    Ok(DutyDesign {
+        ratios: x.to_vec(),
+        runup_ratio: runup,
+        idle_ratio: idle,
+        road_ratio: road,
+        static_deflection_mm: deflection,
+        feasible,
+    })
+}
+
 /// The value DTS minimises at level `level`: the run-up ratio, feasibility first
 /// (the static travel `limit_mm`, then the level).
-fn value(d: &DutyDesign, level: f64, limit_mm: f64) -> f64 {
+pub(super) fn value(d: &DutyDesign, level: f64, limit_mm: f64) -> f64 {
     if !d.feasible {
         let over = epsilon_violation(d.static_deflection_mm, limit_mm);
         // Beyond the travel by a rounding: still infeasible.
@@ -302,7 +356,7 @@ fn study_in<const N: usize>(
     settings: &DutySettings,
     bar: &Bar,
 ) -> Result<DutyStudy, HemoptError> {
-    let p = plans(cfg)?;
+    let p = plans(cfg, ModelKind::Full, None)?;
     let memo = Mutex::new(Memo::default());
     let (lower, upper) = space.box_arrays::<N>();
     let mut opts = DriverOptions::for_dimension(N);
@@ -318,6 +372,28 @@ fn study_in<const N: usize>(
         let best = matches!(decode(out.best.f), Decoded::Feasible(_)).then_some(out.best.x);
         runs.push((level, best, out));
     }
+    // The paper's question: model No. 1's own answers to its problems (run here
+    // when the levels lack one), then models No. 2 and No. 3's.
+    let mut own = Vec::new();
+    for (_, level) in PROBLEMS {
+        let run = runs
+            .iter()
+            .find(|r| r.0 == level || (r.0.is_infinite() && level.is_infinite()));
+        own.push(match run {
+            Some(r) => r.2.clone(),
+            None => {
+                let limit = p.base.travel_limit_mm;
+                let f = |x: &[f64; N]| -> Result<f64, HemoptError> {
+                    measure(cfg, space, &p, &memo, x).map(|d| value(&d, level, limit))
+                };
+                minimize_fallible_observed(f, lower, upper, &opts, settings.seed, |_, _, _| {
+                    bar.inc()
+                })?
+            }
+        });
+    }
+    let own_refs: Vec<_> = own.iter().collect();
+    let models = compare(cfg, space, &opts, settings.seed, &p, &memo, &own_refs, bar)?;
     let memo = memo.into_inner().unwrap_or_default();
     let mut designs: Vec<DutyDesign> = memo.seen.into_values().collect();
     designs.sort_by(|a, b| lexicographic(&a.ratios, &b.ratios));
@@ -368,6 +444,7 @@ fn study_in<const N: usize>(
         knee: kn,
         paper,
         simulated: memo.simulated,
+        models,
     })
 }
 
@@ -415,4 +492,19 @@ pub fn stiffness_curves(
         }
     }
     Ok(out)
+}
+/// One design's three ratios and its static check in model `kind`, the plans
+/// built for this call alone (models No. 2 and No. 3 on model No. 1's body on
+/// the road): for a look at single designs; a search builds them once.
+pub fn measure_in(cfg: &Config, kind: ModelKind, x: &[f64]) -> Result<DutyDesign, HemoptError> {
+    let body = match kind {
+        ModelKind::Full => None,
+        ModelKind::Powertrain | ModelKind::Single => {
+            let road = DutyPlan::new(cfg, Duty::Road)?;
+            Some(crate::models::reduced::record_body_motion(cfg, &road)?)
+        }
+    };
+    let p = plans(cfg, kind, body)?;
+    let space = cfg.design_space()?;
+    measure_design(cfg, &p, &space.point("design", x)?, x)
 }

@@ -1,12 +1,14 @@
 //! The paper's studies: the optimization of each model (Section IV, here), the
 //! steady state at constant speed ([`steady`]), the parameter study of Fig. 3
 //! (Section III, [`params`]) and the run-up curves of Fig. 4 (Section V,
-//! [`runup`]); beyond the paper, every duty of the mount at once ([`duty`]);
+//! [`runup`]); beyond the paper, every duty of the mount at once ([`duty`]) and
+//! the paper's question under every duty ([`duty_models`]);
 //! what a search minimizes ([`objective`]); the multi-fidelity strategy and its
 //! comparison with plain DTS and the transfer ([`fidelity`]). Table I and the
 //! whole reproduction are `reproduce`.
 
 pub mod duty;
+pub mod duty_models;
 pub mod fidelity;
 pub mod objective;
 pub mod params;
@@ -21,7 +23,6 @@ pub use params::{
 pub use runup::{run_up_curve, RunUpCurve};
 pub use steady::{steady_peak, SteadyPeak, SteadySettings};
 
-use hemopt_core::objective::improvement_percent;
 use serde::Serialize;
 
 use crate::config::design::with_dimension;
@@ -160,7 +161,7 @@ fn optimize_in<const N: usize>(
     let result = |x: [f64; N], j: f64| DesignResult {
         ratios: x.to_vec(),
         objective: j,
-        improvement_percent: improvement_percent(base, j),
+        improvement_percent: objective.improvement_percent(base, j),
     };
     Ok(OptimizeReport {
         model: kind.number(),

@@ -82,6 +82,8 @@ pub struct Dynamics {
     pub(crate) jac_const: Vec<f64>,
     /// The road (none: the tyres stand on a still ground).
     road: Option<RoadLink>,
+    /// The base's motion (model No. 2 on a moving base; none: the ground).
+    pub(crate) base: Option<super::base::BaseLink>,
 }
 
 /// Fluid energy `½ Σ C P² + ½ Σ I Q²` of one mount (J).
@@ -177,6 +179,7 @@ impl Dynamics {
             seat_v,
             jac_const,
             road: None,
+            base: None,
         })
     }
 
@@ -297,6 +300,7 @@ impl Dynamics {
             dydt[n + 3 + a] -= dg[a];
         }
         self.add_road(t, false, dydt);
+        self.add_base(t, false, dydt);
     }
 
     /// The forces of every mount.

@@ -21,11 +21,14 @@ use super::dynamics::{design, Dynamics};
 use super::structure::Structure;
 use super::{MountForce, VehicleError, VehicleSystem, FLUID_STATES, MOUNTS};
 use crate::engine::EngineCoefficients;
+use crate::road::body::BodySample;
 use crate::road::{WheelInput, WHEELS};
 use std::sync::Arc;
 
 /// Mechanical degrees of freedom of model No. 1.
 pub const FULL_DOF: usize = 13;
+/// The first of the body's coordinates (heave, roll, pitch) in `q`.
+pub const FULL_BODY: usize = 6;
 /// States of model No. 1: 26 mechanical + 3 × 7 fluid.
 pub const FULL_STATES: usize = 2 * FULL_DOF + FLUID_STATES;
 
@@ -95,6 +98,19 @@ impl FullVehicleModel {
     /// ground.
     pub fn road_inputs(&self, t: f64) -> Option<[(f64, f64); WHEELS]> {
         self.dynamics.road_inputs(t)
+    }
+
+    /// The body's heave, roll and pitch at `(t, y)`: displacement, velocity and
+    /// acceleration (the base of models No. 2 and No. 3 on this road).
+    pub fn body_sample(&self, t: f64, y: &[f64; FULL_STATES]) -> BodySample {
+        let mut f = [0.0; FULL_STATES];
+        self.rhs(t, y, &mut f);
+        let pick = |v: &[f64], o: usize| std::array::from_fn(|j| v[o + FULL_BODY + j]);
+        BodySample {
+            q: pick(y, 0),
+            v: pick(y, FULL_DOF),
+            a: pick(&f, FULL_DOF),
+        }
     }
 
     /// The axial compression of each mount, engine against body (m).

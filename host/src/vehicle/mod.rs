@@ -5,6 +5,8 @@
 //! - [`full`]: model No. 1, the 13-DOF vehicle: the engine on three HEMs on a body
 //!   that heaves, rolls and pitches on four suspensions and wheels (eqs. (12)–(31)),
 //!   on a still ground or on a road ([`crate::road`]);
+//! - [`base`]: model No. 2 on a base moving as model No. 1's body on a road,
+//!   and the maps that carry the body's motion to models No. 2 and No. 3;
 //! - [`config`]: the mechanical data (masses, inertias, mount positions and rubber,
 //!   suspension, seat) with the baseline as default, and its validation;
 //! - [`structure`]: the linear mechanical part (mass, stiffness, damping, mount
@@ -43,6 +45,7 @@
 //! pressures are gauge pressures about the static state.
 
 pub mod algebra;
+pub mod base;
 pub mod config;
 pub mod dynamics;
 pub mod error;

@@ -14,11 +14,15 @@ use hemopt_core::objective::Model;
 use hemopt_core::ode::System;
 use serde::Serialize;
 
+use std::sync::Arc;
+
+use super::base::BaseMaps;
 use super::config::PowertrainConfig;
 use super::dynamics::{design, Dynamics};
 use super::structure::Structure;
 use super::{MountForce, VehicleError, VehicleSystem, FLUID_STATES, MOUNTS};
 use crate::engine::EngineCoefficients;
+use crate::road::body::BodyMotion;
 
 /// Mechanical degrees of freedom of model No. 2.
 pub const POWERTRAIN_DOF: usize = 6;
@@ -75,6 +79,18 @@ impl PowertrainModel {
         Ok(PowertrainModel {
             dynamics: Dynamics::new(st, fluid, forcing, profile)?,
         })
+    }
+
+    /// The same model on a base moving as model No. 1's body does in `motion`
+    /// (`base.rs`): the state is then relative to the frame of the base.
+    pub fn on_base(mut self, motion: Arc<BodyMotion>, maps: &BaseMaps) -> Self {
+        self.dynamics.set_base(motion, maps);
+        self
+    }
+
+    /// The axial compression of each mount, engine against base (m).
+    pub fn mount_compressions(&self, y: &[f64; POWERTRAIN_STATES]) -> [f64; MOUNTS] {
+        self.dynamics.compressions(y)
     }
 
     /// Each mount's fluid after the design ratios.

@@ -15,7 +15,8 @@
 //!   (No. 2) solve after the coordinates no mount acts on are eliminated
 //!   (`schur.rs`).
 //!
-//! `∂f/∂t` is exact: only the excitation and the road depend on time.
+//! `∂f/∂t` is exact: only the excitation, the road and a moving base depend on
+//! time.
 
 // Matrix code indexes rows and columns as the equations do.
 #![allow(clippy::needless_range_loop)]
@@ -129,7 +130,8 @@ impl Dynamics {
         }
     }
 
-    /// `∂f/∂t`: only the excitation and the road depend on time explicitly.
+    /// `∂f/∂t`: only the excitation, the road and the base's motion depend on time
+    /// explicitly.
     pub fn time_derivative(&self, t: f64, out: &mut [f64]) {
         out.fill(0.0);
         let n = self.st.n;
@@ -138,6 +140,7 @@ impl Dynamics {
             out[n + r] = dot(&self.ext_gain[r * 6..(r + 1) * 6], &df);
         }
         self.add_road(t, true, out);
+        self.add_base(t, true, out);
     }
 }
 

@@ -42,8 +42,12 @@ pub struct SeedRun {
     pub model: u8,
     /// The seed.
     pub seed: u64,
-    /// Improvement of the design in model No. 1 (%).
+    /// Improvement of the design in model No. 1 (%; 0 for a design that does
+    /// not meet the objective's constraints there).
     pub improvement_percent: f64,
+    /// Whether the design meets the objective's constraints in model No. 1
+    /// (always, on the paper's objective).
+    pub meets_problem: bool,
     /// Process CPU time (s).
     pub cpu_s: f64,
     /// Model-No.-1 search evaluations.
@@ -69,6 +73,11 @@ pub struct FidelityRow {
     pub worst_improvement_percent: f64,
     /// Mean process CPU time per seed (s).
     pub mean_cpu_s: f64,
+    /// Seeds whose design does not meet the objective's constraints in model
+    /// No. 1 (counted at 0 % in the mean and the worst). In `fidelity.csv` and
+    /// `fidelity.md`; `fidelity.json` keeps its rows' contracted keys.
+    #[serde(skip)]
+    pub failed_seeds: usize,
 }
 
 /// The whole study.
@@ -129,6 +138,7 @@ pub fn fidelity_study(
             model: 1,
             seed,
             improvement_percent: plain.global.improvement_percent,
+            meets_problem: s.objective.meets(plain.global.objective),
             cpu_s: clock.seconds(),
             model1_evaluations: plain.evaluations,
             cheap_evaluations: 0,
@@ -144,6 +154,7 @@ pub fn fidelity_study(
                 model: via.number(),
                 seed,
                 improvement_percent: g.improvement_percent,
+                meets_problem: s.objective.meets(g.objective),
                 cpu_s: c1.cpu_s + c2.cpu_s,
                 model1_evaluations: c2.evaluations,
                 cheap_evaluations: c1.evaluations,
@@ -161,6 +172,7 @@ pub fn fidelity_study(
                 model: via.number(),
                 seed,
                 improvement_percent: r.result.global.improvement_percent,
+                meets_problem: s.objective.meets(r.result.global.objective),
                 cpu_s: r.cpu_s,
                 model1_evaluations: per(1),
                 cheap_evaluations: per(via.number()),
@@ -187,6 +199,7 @@ pub fn fidelity_study(
                     .map(|r| r.improvement_percent)
                     .fold(f64::INFINITY, f64::min),
                 mean_cpu_s: mine.iter().map(|r| r.cpu_s).sum::<f64>() / n,
+                failed_seeds: mine.iter().filter(|r| !r.meets_problem).count(),
             }
         })
         .collect();

@@ -20,7 +20,6 @@
 
 pub mod compare;
 
-use hemopt_core::objective::improvement_percent;
 use serde::Serialize;
 
 use super::{optimize_with, reference_objective, DesignResult, ObjectiveKind, OptimizeReport};
@@ -167,7 +166,7 @@ pub fn transfer_global(
     let g = DesignResult {
         ratios: cheap.global.ratios.clone(),
         objective: j,
-        improvement_percent: improvement_percent(base, j),
+        improvement_percent: o.objective.improvement_percent(base, j),
     };
     let cost = StageCost {
         stage: "transfer of the global optimum",
@@ -222,7 +221,7 @@ pub fn finish(
     transferred.extend(locals.iter().zip(&values).map(|(l, &j)| DesignResult {
         ratios: l.ratios.clone(),
         objective: j,
-        improvement_percent: improvement_percent(base, j),
+        improvement_percent: o.objective.improvement_percent(base, j),
     }));
     let used = transferred.len() as u64;
     for (k, t) in transferred.iter().enumerate() {
@@ -382,7 +381,7 @@ fn refine_in<const N: usize>(
     let result = |x: [f64; N], j: f64| DesignResult {
         ratios: x.to_vec(),
         objective: j,
-        improvement_percent: improvement_percent(base, j),
+        improvement_percent: o.objective.improvement_percent(base, j),
     };
     Ok(Refined {
         optima: out.local_optima.iter().map(|p| result(p.x, p.f)).collect(),

@@ -1,0 +1,47 @@
+//! The two-duty objective (`optimize --objective two-duty`, `docs/model.md`
+//! §20–21) in each model: the baseline is its own reference (value 1, feasible),
+//! and the run-up's corner optimum, which shakes more at idle and on the road than
+//! the baseline, does not meet the problem in model No. 1.
+
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use hemopt::models::ModelKind;
+use hemopt::study::duty::quick_config;
+use hemopt::study::ObjectiveKind;
+
+#[test]
+fn the_baseline_is_each_model_s_own_reference() {
+    let cfg = quick_config(&hemopt::config::Config::default());
+    let space = cfg.design_space().unwrap();
+    for kind in [ModelKind::Full, ModelKind::Powertrain, ModelKind::Single] {
+        let j = ObjectiveKind::TwoDuty
+            .evaluate(&cfg, kind, &space.baseline())
+            .unwrap();
+        assert!((j - 1.0).abs() < 1e-12, "model {kind:?}: {j}");
+        assert!(ObjectiveKind::TwoDuty.meets(j));
+        assert_eq!(ObjectiveKind::TwoDuty.improvement_percent(1.0, j), 0.0);
+    }
+}
+
+#[test]
+fn the_run_up_corner_fails_the_low_speed_duties_in_model_one() {
+    let cfg = quick_config(&hemopt::config::Config::default());
+    let space = cfg.design_space().unwrap();
+    let corner = space.point("design", &[0.5, 2.0, 0.5, 2.0, 2.0]).unwrap();
+    let two = ObjectiveKind::TwoDuty
+        .evaluate(&cfg, ModelKind::Full, &corner)
+        .unwrap();
+    let paper = ObjectiveKind::Paper
+        .evaluate(&cfg, ModelKind::Full, &corner)
+        .unwrap();
+    let base = ObjectiveKind::Paper
+        .evaluate(&cfg, ModelKind::Full, &space.baseline())
+        .unwrap();
+    assert!(
+        paper < 0.5 * base,
+        "the corner isolates the run-up: {paper} vs {base}"
+    );
+    assert!(!ObjectiveKind::TwoDuty.meets(two), "{two}");
+    assert!(two > 1e100, "infeasible beats no feasible value: {two}");
+    assert_eq!(ObjectiveKind::TwoDuty.improvement_percent(1.0, two), 0.0);
+}
