@@ -2,7 +2,9 @@
 //! the cost of a search stage: user plus system time from `/proc/self/stat`
 //! (Linux; in clock ticks of `USER_HZ` = 100 per second, so 10 ms resolution).
 //! Where that file cannot be read, the wall time stands in, and the clock says
-//! so ([`CpuClock::is_wall`]).
+//! so ([`CpuClock::is_wall`]). The CPU time of the calling thread alone
+//! ([`thread_cpu_seconds`], from `/proc/thread-self/schedstat`, in ns) meters
+//! one job among others running at the same time.
 
 use std::time::Instant;
 
@@ -21,6 +23,14 @@ pub fn process_cpu_seconds() -> Option<f64> {
     // utime is field 14, stime field 15.
     let (utime, stime) = (ticks(14 - 3)?, ticks(15 - 3)?);
     Some((utime + stime) as f64 / USER_HZ)
+}
+
+/// CPU time of the calling thread so far (s), if readable: the first field of
+/// `/proc/thread-self/schedstat`, the time it has run on a CPU in ns.
+pub fn thread_cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns = stat.split_whitespace().next()?.parse::<u64>().ok()?;
+    Some(ns as f64 * 1e-9)
 }
 
 /// A stopwatch of process CPU time.
@@ -80,5 +90,22 @@ mod tests {
             clock.seconds() > 0.0,
             "10 s of busy work showed no CPU time"
         );
+    }
+
+    #[test]
+    fn thread_cpu_time_grows_with_this_threads_work_only() {
+        let Some(a) = thread_cpu_seconds() else {
+            return; // not Linux: nothing to check
+        };
+        let t = Instant::now();
+        while t.elapsed().as_secs_f64() < 0.05 {
+            std::hint::black_box(t.elapsed());
+        }
+        let b = thread_cpu_seconds().unwrap();
+        assert!(b - a > 0.01, "50 ms of busy work showed {} s", b - a);
+        // A thread that sleeps uses (almost) none.
+        std::thread::sleep(std::time::Duration::from_millis(50));
+        let c = thread_cpu_seconds().unwrap();
+        assert!(c - b < 0.02, "50 ms of sleep showed {} s", c - b);
     }
 }

@@ -9,10 +9,20 @@
 //! values in that fixed order, the run is bit-identical for any number of
 //! threads.
 //!
+//! The search can ask again for a point it has already been told (a trial
+//! point of one exploration step that another step asks once more): the driver
+//! keeps every value told, keyed by the point's exact bit pattern, and tells
+//! the kept value instead of calling the objective again. The objective must
+//! therefore be a function of the point alone, as every objective here is; the
+//! search sees the same values in the same order, and counts the point as an
+//! evaluation as before.
+//!
 //! Non-finite values and evaluation errors ([`minimize_fallible`]) count as the
 //! worst value and never reach the caller as errors. Each evaluation can be told
 //! to an observer ([`minimize_observed`]): how callers count successes or show
 //! progress.
+
+use std::collections::HashMap;
 
 use hemopt_core::dts::{Dts, DtsConfig, Next, Point, Termination};
 use hemopt_core::ParamError;
@@ -164,7 +174,13 @@ where
     drive(dts, f, lower, options, observer)
 }
 
-/// The loop: `dts` to its end, each batch evaluated (in parallel when asked).
+/// The exact bit pattern of a point: the key of the values told.
+fn bits<const N: usize>(x: &[f64; N]) -> [u64; N] {
+    x.map(f64::to_bits)
+}
+
+/// The loop: `dts` to its end, each batch's new points evaluated (in parallel
+/// when asked), the others told their kept values.
 fn drive<F, O, const N: usize>(
     mut dts: HostDts<N>,
     f: F,
@@ -178,6 +194,11 @@ where
 {
     let mut points: Vec<[f64; N]> = Vec::with_capacity(N + 2);
     let mut values: Vec<f64> = Vec::with_capacity(N + 2);
+    // Every value told so far, by the point's bit pattern; and the points of
+    // the batch that are new, each once.
+    let mut told: HashMap<[u64; N], f64> = HashMap::new();
+    let mut fresh: Vec<[f64; N]> = Vec::with_capacity(N + 2);
+    let mut fresh_values: Vec<f64> = Vec::with_capacity(N + 2);
     let mut index = 0u64;
     let mut non_finite = 0u64;
     let termination = loop {
@@ -187,12 +208,28 @@ where
         };
         points.clear();
         points.extend(batch.points());
-        values.clear();
-        if options.parallel && points.len() > 1 {
-            values.par_extend(points.par_iter().map(&f));
-        } else {
-            values.extend(points.iter().map(&f));
+        fresh.clear();
+        for x in &points {
+            if !told.contains_key(&bits(x)) && !fresh.iter().any(|y| bits(y) == bits(x)) {
+                fresh.push(*x);
+            }
         }
+        fresh_values.clear();
+        if options.parallel && fresh.len() > 1 {
+            fresh_values.par_extend(fresh.par_iter().map(&f));
+        } else {
+            fresh_values.extend(fresh.iter().map(&f));
+        }
+        for (x, &v) in fresh.iter().zip(&fresh_values) {
+            told.insert(bits(x), v);
+        }
+        values.clear();
+        // Every point is kept by now: the fallback is never taken.
+        values.extend(
+            points
+                .iter()
+                .map(|x| told.get(&bits(x)).copied().unwrap_or(f64::INFINITY)),
+        );
         for (x, &v) in points.iter().zip(values.iter()) {
             index += 1;
             if !v.is_finite() {
@@ -214,4 +251,42 @@ where
         termination,
         non_finite,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use std::collections::HashMap;
+    use std::sync::atomic::{AtomicU64, Ordering};
+
+    use super::*;
+
+    #[test]
+    fn a_point_asked_again_is_told_its_kept_value_without_a_new_call() {
+        let t = hemopt_core::testfns::by_name("hartmann6").unwrap();
+        let calls = AtomicU64::new(0);
+        let f = |x: &[f64; 6]| {
+            calls.fetch_add(1, Ordering::Relaxed);
+            t.value(x)
+        };
+        let mut told: Vec<([u64; 6], f64)> = Vec::new();
+        let mut options = DriverOptions::for_dimension(6);
+        options.config.budget = 300;
+        let out = minimize_observed(f, [0.0; 6], [1.0; 6], &options, 5, |_, x, v| {
+            told.push((bits(x), v))
+        })
+        .unwrap();
+        let mut first: HashMap<[u64; 6], f64> = HashMap::new();
+        for (x, v) in &told {
+            // Every time a point is told, it is told the same value.
+            assert_eq!(first.entry(*x).or_insert(*v).to_bits(), v.to_bits());
+        }
+        assert_eq!(out.evaluations, told.len() as u64);
+        assert!(
+            first.len() < told.len(),
+            "this run asks no point twice: it checks nothing"
+        );
+        // One call per distinct point.
+        assert_eq!(calls.load(Ordering::Relaxed), first.len() as u64);
+    }
 }

@@ -3,15 +3,19 @@
 //! documents are rendered by `report` and published by the command line as one
 //! set.
 
+use std::time::Instant;
+
 use hemopt_core::objective::improvement_percent;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::config::Config;
+use crate::config::{Config, DesignSpace};
+use crate::cpu_time::CpuClock;
 use crate::error::{design_context, HemoptError};
 use crate::models::ModelKind;
 use crate::progress::{Bar, Progress};
-use crate::study::{self, Influence, StudyCurve, StudySettings};
+use crate::study::stages::{stopped, Stages};
+use crate::study::{self, DesignResult, Influence, StudyCurve, StudySettings};
 
 /// One row of Table I.
 #[derive(Debug, Clone, Serialize, PartialEq)]
@@ -84,8 +88,14 @@ pub struct Reproduction {
     pub quick: bool,
     /// Wall time (s).
     pub seconds: f64,
-    /// Wall time of each stage (s): parameter study, optimizations, transfer, Fig. 4.
+    /// CPU time of the whole run, every thread (s).
+    pub cpu_seconds: f64,
+    /// Wall time of each stage (s), from its first evaluation's start to its
+    /// last's end: parameter study, optimizations, transfer, Fig. 4. The stages
+    /// run side by side: these overlap.
     pub stage_seconds: [f64; 4],
+    /// CPU time of each stage's evaluations (s), in the same order.
+    pub stage_cpu_seconds: [f64; 4],
     /// The curves of Fig. 3.
     #[serde(skip)]
     pub curves: Vec<StudyCurve>,
@@ -139,92 +149,36 @@ pub fn study_settings(cfg: &Config) -> StudySettings {
     }
 }
 
-/// Table I: optimize the three models and put each design into model No. 1.
-pub fn table1(
-    cfg: &Config,
-    opts: &ReproduceOptions,
-    times: &mut [f64; 4],
-) -> Result<Table1, HemoptError> {
-    let budget = cfg.reproduce.budget;
-    let space = cfg.design_space()?;
-    let t0 = std::time::Instant::now();
-    stage(
-        &opts.progress,
-        &format!("optimizing models No. 1, 2, 3 (budget {budget} each)"),
-    );
-    let kinds = [ModelKind::Full, ModelKind::Powertrain, ModelKind::Single];
-    // One line each, in model order, made before any of them starts.
-    let bars: Vec<Bar> = kinds
+/// The designs of Table I that model No. `r.model`'s optimization gives: its
+/// global optimum `G` and, for models No. 2 and 3, up to `local_points`
+/// distinct local optima `L1`….
+fn designs_of(r: &study::OptimizeReport, local_points: usize) -> Vec<(u8, String, DesignResult)> {
+    let mut designs = vec![(r.model, "G".to_string(), r.global.clone())];
+    let local_points = if r.model == 1 { 0 } else { local_points };
+    for (k, l) in r
+        .local_optima
         .iter()
-        .map(|k| {
-            opts.progress
-                .optimization(k.number(), budget, k.objective_unit())
-        })
-        .collect();
-    let reports: Vec<study::OptimizeReport> = kinds
-        .into_par_iter()
-        .zip(&bars)
-        .map(|(k, bar)| {
-            study::optimize(cfg, k, budget, opts.seed, bar).map_err(|e| {
-                e.in_run(
-                    format!(
-                        "optimizing model No. {} (baseline design {})",
-                        k.number(),
-                        design_context(&space, &space.baseline().ratios())
-                    ),
-                    run_up_at(cfg),
-                    hint(cfg),
-                )
-            })
-        })
-        .collect::<Result<_, _>>()?;
-    drop(bars);
-    for r in &reports {
-        crate::error::check_baseline(r.model, r.baseline_objective)?;
+        .filter(|l| l.ratios != r.global.ratios)
+        .take(local_points)
+        .enumerate()
+    {
+        designs.push((r.model, format!("L{}", k + 1), l.clone()));
     }
-    times[1] = t0.elapsed().as_secs_f64();
-    let t1 = std::time::Instant::now();
-    stage(
-        &opts.progress,
-        "putting the designs of models No. 2 and 3 into model No. 1",
-    );
+    designs
+}
+
+/// Table I from the optimizations (model No. 1 first) and, for each of their
+/// designs ([`designs_of`], in model order), its objective in model No. 1.
+fn table1(
+    space: &DesignSpace,
+    reports: &[study::OptimizeReport; 3],
+    designs: &[(u8, String, DesignResult)],
+    reference: &[f64],
+) -> Table1 {
     let base1 = reports[0].baseline_objective;
-    // Designs to carry over: G and up to `local_points` local optima of models 2, 3.
-    let mut designs: Vec<(u8, String, study::DesignResult)> =
-        vec![(1, "G".into(), reports[0].global.clone())];
-    for r in &reports[1..] {
-        designs.push((r.model, "G".into(), r.global.clone()));
-        for (k, l) in r
-            .local_optima
-            .iter()
-            .filter(|l| l.ratios != r.global.ratios)
-            .take(cfg.reproduce.local_points)
-            .enumerate()
-        {
-            designs.push((r.model, format!("L{}", k + 1), l.clone()));
-        }
-    }
-    let bar = opts.progress.count(
-        "designs in model No. 1",
-        designs.len() as u64,
-        "evaluations",
-    );
-    let reference: Vec<f64> = designs
-        .par_iter()
-        .map(|(m, _, d)| {
-            if *m == 1 {
-                Ok(d.objective)
-            } else {
-                study::reference_objective(cfg, study::ObjectiveKind::Paper, &space, *m, &d.ratios)
-            }
-        })
-        .inspect(|_| bar.inc())
-        .collect::<Result<_, HemoptError>>()?;
-    drop(bar);
-    times[2] = t1.elapsed().as_secs_f64();
     let rows: Vec<TableRow> = designs
         .iter()
-        .zip(&reference)
+        .zip(reference)
         .map(|((m, p, d), j1)| TableRow {
             model: *m,
             point: p.clone(),
@@ -248,80 +202,224 @@ pub fn table1(
             }
         })
         .collect();
-    Ok(Table1 {
+    Table1 {
         variables: space.variables().iter().map(|v| v.spec.name).collect(),
         symbols: space.variables().iter().map(|v| v.spec.symbol).collect(),
         rows,
         averages,
-        baseline_objectives: [
-            reports[0].baseline_objective,
-            reports[1].baseline_objective,
-            reports[2].baseline_objective,
-        ],
-        evaluations: [
-            reports[0].evaluations,
-            reports[1].evaluations,
-            reports[2].evaluations,
-        ],
+        baseline_objectives: reports.each_ref().map(|r| r.baseline_objective),
+        evaluations: reports.each_ref().map(|r| r.evaluations),
+    }
+}
+
+/// The stages of a reproduction, in the order of [`Reproduction::stage_seconds`].
+const STUDY: usize = 0;
+const OPTIMIZATIONS: usize = 1;
+const TRANSFER: usize = 2;
+const FIG4: usize = 3;
+
+/// What one model's thread computes: its optimization, its designs of Table I
+/// with their objectives in model No. 1, and the Fig. 4 curve of its global
+/// optimum.
+struct ModelOutcome {
+    report: study::OptimizeReport,
+    designs: Vec<(u8, String, DesignResult)>,
+    reference: Vec<f64>,
+    curve: study::RunUpCurve,
+}
+
+/// Model `kind`'s part of the reproduction, on the calling thread, its
+/// evaluations through `stages`; `bars` are its optimization's and Fig. 4's.
+fn model_part(
+    cfg: &Config,
+    space: &DesignSpace,
+    kind: ModelKind,
+    opts: &ReproduceOptions,
+    bars: (&Bar, &Bar),
+    stages: &Stages,
+) -> Result<ModelOutcome, HemoptError> {
+    let (bar, fig4_bar) = bars;
+    let (seed, progress) = (opts.seed, &opts.progress);
+    let m = kind.number();
+    let report = study::optimize_through(cfg, kind, cfg.reproduce.budget, seed, bar, &|e| {
+        stages.run(OPTIMIZATIONS, e)
+    })
+    .map_err(|e| {
+        e.in_run(
+            format!(
+                "optimizing model No. {m} (baseline design {})",
+                design_context(space, &space.baseline().ratios())
+            ),
+            run_up_at(cfg),
+            hint(cfg),
+        )
+    })?;
+    crate::error::check_baseline(report.model, report.baseline_objective)?;
+    let designs = designs_of(&report, cfg.reproduce.local_points);
+    // Model No. 1's designs are in model No. 1 already.
+    let reference = if m == 1 {
+        designs.iter().map(|(_, _, d)| d.objective).collect()
+    } else {
+        let bar = progress.count(
+            &format!("model No. {m}'s designs in model No. 1"),
+            designs.len() as u64,
+            "evaluations",
+        );
+        designs
+            .par_iter()
+            .map(|(_, _, d)| {
+                let r = stages.run(TRANSFER, &|| {
+                    study::reference_objective(
+                        cfg,
+                        study::ObjectiveKind::Paper,
+                        space,
+                        m,
+                        &d.ratios,
+                    )
+                });
+                bar.inc();
+                r
+            })
+            .collect::<Result<_, _>>()?
+    };
+    let curve = fig4_curve(cfg, space, &report.global.ratios, stages)?;
+    fig4_bar.inc();
+    Ok(ModelOutcome {
+        report,
+        designs,
+        reference,
+        curve,
     })
 }
 
-/// Fig. 4: the driver-seat acceleration of model No. 1 versus engine speed for the
-/// original design and the global optimum of each model; `progress` shows the
-/// run-ups done.
-pub fn fig4(cfg: &Config, t: &Table1, progress: &Progress) -> Result<Fig4, HemoptError> {
-    let space = cfg.design_space()?;
-    let mut designs: Vec<(String, Vec<f64>)> = vec![("original".into(), space.baseline().ratios())];
-    for m in 1..=3u8 {
-        if let Some(r) = t.rows.iter().find(|r| r.model == m && r.point == "G") {
-            designs.push((format!("optimized in model No. {m}"), r.ratios.clone()));
-        }
-    }
-    let bin = cfg.reproduce.fig4_bin_rpm;
-    let bar = progress.count("Fig. 4", designs.len() as u64, "run-ups of model No. 1");
-    let curves: Vec<study::RunUpCurve> = designs
-        .par_iter()
-        .map(|(_, x)| {
-            let d = space.point("design", x)?;
-            study::run_up_curve(cfg, ModelKind::Full, &d, bin).map_err(|e| {
-                e.in_run(
-                    format!("Fig. 4, model No. 1, {}", design_context(&space, x)),
-                    run_up_at(cfg),
-                    hint(cfg),
-                )
-            })
+/// The Fig. 4 curve of model No. 1 with the design `x`: its driver-seat
+/// acceleration versus engine speed over the run-up.
+fn fig4_curve(
+    cfg: &Config,
+    space: &DesignSpace,
+    x: &[f64],
+    stages: &Stages,
+) -> Result<study::RunUpCurve, HemoptError> {
+    let d = space.point("design", x)?;
+    stages
+        .run(FIG4, &|| {
+            study::run_up_curve(cfg, ModelKind::Full, &d, cfg.reproduce.fig4_bin_rpm)
         })
-        .inspect(|_| bar.inc())
-        .collect::<Result<_, HemoptError>>()?;
-    drop(bar);
-    Ok(Fig4 { designs, curves })
+        .map_err(|e| {
+            e.in_run(
+                format!("Fig. 4, model No. 1, {}", design_context(space, x)),
+                run_up_at(cfg),
+                hint(cfg),
+            )
+        })
 }
 
 /// Run the whole study (the computing only; `report::reproduction_files` renders
 /// it).
+///
+/// The stages run side by side, each model's on a thread of its own that hands
+/// its evaluations to rayon's pool: model No. 1's optimization (the longest
+/// chain: each batch of DTS waits for the one before) starts at once, and the
+/// other optimizations, the transfers of their designs into model No. 1 (each as
+/// soon as its optimization ends), the parameter study and Fig. 4 fill the
+/// threads of the pool that its batches leave idle. Every evaluation is a pure
+/// function of its inputs and every result is collected in input order, so the
+/// results do not depend on the interleaving. The first stage to fail ends the
+/// run: the others start no more evaluations, and its error is the one told.
 pub fn reproduce(cfg: &Config, opts: &ReproduceOptions) -> Result<Reproduction, HemoptError> {
     let cfg = if opts.quick { cfg.quick() } else { cfg.clone() };
     // The optimizations search the whole design box: refuse one they cannot
-    // before the parameter study's minutes.
-    cfg.design_space()?.check_box(&cfg.hem)?;
-    let start = std::time::Instant::now();
-    let mut times = [0.0; 4];
-    stage(&opts.progress, "parameter study (Fig. 3)");
+    // before any work.
+    let space = cfg.design_space()?;
+    space.check_box(&cfg.hem)?;
+    let start = Instant::now();
+    let cpu = CpuClock::start();
+    let stages = Stages::new(start);
+    let budget = cfg.reproduce.budget;
+    stage(
+        &opts.progress,
+        &format!(
+            "optimizing models No. 1, 2, 3 (budget {budget} each), their designs in model \
+             No. 1, the parameter study (Fig. 3) and Fig. 4, side by side"
+        ),
+    );
+    let kinds = [ModelKind::Full, ModelKind::Powertrain, ModelKind::Single];
+    // One line each, in model order, made before any of them starts.
+    let bars: Vec<Bar> = kinds
+        .iter()
+        .map(|k| {
+            opts.progress
+                .optimization(k.number(), budget, k.objective_unit())
+        })
+        .collect();
+    let fig4_bar = opts.progress.count("Fig. 4", 4, "run-ups of model No. 1");
     let mut settings = study_settings(&cfg);
     settings.progress = opts.progress.clone();
-    let outcome = study::parameter_study(&cfg, &settings).map_err(|e| {
-        e.in_run(
-            "parameter study of Fig. 3 (model No. 1 at constant speeds)".into(),
-            None,
-            hint(&cfg),
-        )
-    })?;
-    times[0] = start.elapsed().as_secs_f64();
-    let table = table1(&cfg, opts, &mut times)?;
-    stage(&opts.progress, "Fig. 4");
-    let t3 = std::time::Instant::now();
-    let fig4 = fig4(&cfg, &table, &opts.progress)?;
-    times[3] = t3.elapsed().as_secs_f64();
+    let original = space.baseline().ratios();
+    let (parts, study_part) = std::thread::scope(|s| {
+        // Model No. 1's thread is started first: its evaluations are the first in
+        // the pool.
+        let models: Vec<_> = kinds
+            .iter()
+            .zip(&bars)
+            .map(|(&k, bar)| {
+                let (cfg, space, stages, fig4_bar) = (&cfg, &space, &stages, &fig4_bar);
+                s.spawn(move || {
+                    let r = model_part(cfg, space, k, opts, (bar, fig4_bar), stages);
+                    stages.keep(r)
+                })
+            })
+            .collect();
+        let study = s.spawn(|| {
+            let curve = fig4_curve(&cfg, &space, &original, &stages);
+            fig4_bar.inc();
+            let outcome =
+                study::parameter_study_through(&cfg, &settings, &|e| stages.run(STUDY, e)).map_err(
+                    |e| {
+                        e.in_run(
+                            "parameter study of Fig. 3 (model No. 1 at constant speeds)".into(),
+                            None,
+                            hint(&cfg),
+                        )
+                    },
+                );
+            (stages.keep(curve), stages.keep(outcome))
+        });
+        let parts: Vec<Option<ModelOutcome>> = models.into_iter().map(joined).collect();
+        (parts, joined(study))
+    });
+    drop(bars);
+    drop(fig4_bar);
+    if let Some(e) = stages.failure() {
+        return Err(e);
+    }
+    let (Some(original_curve), Some(outcome)) = study_part else {
+        return Err(stopped());
+    };
+    let parts: Vec<ModelOutcome> = parts.into_iter().flatten().collect();
+    let [p1, p2, p3]: [ModelOutcome; 3] = parts.try_into().map_err(|_| stopped())?;
+    let designs: Vec<_> = [&p1, &p2, &p3]
+        .iter()
+        .flat_map(|p| p.designs.iter().cloned())
+        .collect();
+    let reference: Vec<f64> = [&p1, &p2, &p3]
+        .iter()
+        .flat_map(|p| p.reference.iter().copied())
+        .collect();
+    let mut fig4 = Fig4 {
+        designs: vec![("original".into(), original)],
+        curves: vec![original_curve],
+    };
+    let [p1, p2, p3] = [p1, p2, p3].map(|p| {
+        fig4.designs.push((
+            format!("optimized in model No. {}", p.report.model),
+            p.report.global.ratios.clone(),
+        ));
+        fig4.curves.push(p.curve);
+        p.report
+    });
+    let table = table1(&space, &[p1, p2, p3], &designs, &reference);
+    let (stage_cpu_seconds, stage_seconds) = stages.seconds();
     Ok(Reproduction {
         table1: table,
         ranking: outcome.ranking,
@@ -329,8 +427,15 @@ pub fn reproduce(cfg: &Config, opts: &ReproduceOptions) -> Result<Reproduction, 
         seed: opts.seed,
         quick: opts.quick,
         seconds: start.elapsed().as_secs_f64(),
-        stage_seconds: times,
+        cpu_seconds: cpu.seconds(),
+        stage_seconds,
+        stage_cpu_seconds,
         curves: outcome.curves,
         fig4,
     })
+}
+
+/// What the thread of `h` returned; its panic raised again here.
+fn joined<T>(h: std::thread::ScopedJoinHandle<'_, T>) -> T {
+    h.join().unwrap_or_else(|p| std::panic::resume_unwind(p))
 }

@@ -26,6 +26,16 @@ pub struct ReproduceArgs {
     pub seed: Option<u64>,
 }
 
+/// Per-stage figures (s) by stage name, as `Reproduction::stage_seconds` orders them.
+fn stages(v: [f64; 4]) -> serde_json::Value {
+    json!({
+        "parameter_study": v[0],
+        "optimizations": v[1],
+        "transfer": v[2],
+        "fig4": v[3],
+    })
+}
+
 /// Run `hemopt reproduce`.
 pub fn run(ctx: &Ctx, a: &ReproduceArgs) -> Result<(), HemoptError> {
     let cfg = &ctx.cfg;
@@ -60,12 +70,23 @@ pub fn run(ctx: &Ctx, a: &ReproduceArgs) -> Result<(), HemoptError> {
             "seed": r.seed,
             "quick": r.quick,
             "seconds": r.seconds,
+            "cpu_seconds": r.cpu_seconds,
+            "stage_seconds": stages(r.stage_seconds),
+            "stage_cpu_seconds": stages(r.stage_cpu_seconds),
         }))
     } else {
         let mut s = format!(
-            "wrote Table I, Fig. 3, Fig. 4 and report.md to {} in {:.0} s\n",
+            "wrote Table I, Fig. 3, Fig. 4 and report.md to {} in {:.0} s ({:.0} s of CPU time)\n",
             a.out.display(),
-            r.seconds
+            r.seconds,
+            r.cpu_seconds
+        );
+        let c = r.stage_cpu_seconds;
+        let _ = writeln!(
+            s,
+            "  CPU time by stage: parameter study {:.1} s, optimizations {:.1} s, \
+             transfer to model No. 1 {:.1} s, Fig. 4 {:.1} s",
+            c[0], c[1], c[2], c[3]
         );
         let _ = writeln!(
             s,

@@ -4,7 +4,8 @@
 //! [`runup`]); beyond the paper, every duty of the mount at once ([`duty`]) and
 //! the paper's question under every duty ([`duty_models`]);
 //! what a search minimizes ([`objective`]); the multi-fidelity strategy and its
-//! comparison with plain DTS and the transfer ([`fidelity`]). Table I and the
+//! comparison with plain DTS and the transfer ([`fidelity`]); the stages of a
+//! reproduction side by side on one pool, metered ([`stages`]). Table I and the
 //! whole reproduction are `reproduce`.
 
 pub mod duty;
@@ -13,12 +14,13 @@ pub mod fidelity;
 pub mod objective;
 pub mod params;
 pub mod runup;
+pub mod stages;
 pub mod steady;
 
 pub use objective::ObjectiveKind;
 pub use params::{
-    parameter_study, scaled_parameter, study_parameter_key, Infeasible, Influence, StudyCurve,
-    StudyOutcome, StudySettings, STUDY_PARAMETERS,
+    parameter_study, parameter_study_through, scaled_parameter, study_parameter_key, Infeasible,
+    Influence, StudyCurve, StudyOutcome, StudySettings, STUDY_PARAMETERS,
 };
 pub use runup::{run_up_curve, RunUpCurve};
 pub use steady::{steady_peak, SteadyPeak, SteadySettings};
@@ -106,6 +108,15 @@ pub struct OptimizeReport {
     pub d_min: f64,
 }
 
+/// One evaluation of a study (an objective, a steady-state run), ready to run.
+pub type Evaluation<'a, T = f64> = dyn Fn() -> Result<T, HemoptError> + Sync + 'a;
+
+/// How a study runs each of its evaluations (an optimization's, its baseline's
+/// too; the parameter study's steady-state runs): [`optimize`] calls them as
+/// they are (`&|e| e()`); a caller that meters them or stops them early runs
+/// them through its own function.
+pub type Through<'a, T = f64> = dyn Fn(&Evaluation<'_, T>) -> Result<T, HemoptError> + Sync + 'a;
+
 /// Run DTS on model `kind` with `budget` evaluations, telling them to `bar`
 /// (made by [`Progress::optimization`](crate::progress::Progress::optimization)).
 pub fn optimize(
@@ -115,7 +126,33 @@ pub fn optimize(
     seed: u64,
     bar: &Bar,
 ) -> Result<OptimizeReport, HemoptError> {
-    optimize_with(cfg, kind, ObjectiveKind::Paper, budget, seed, bar)
+    optimize_through(cfg, kind, budget, seed, bar, &|e| e())
+}
+
+/// [`optimize`] with each evaluation run through `through`.
+pub fn optimize_through(
+    cfg: &Config,
+    kind: ModelKind,
+    budget: u64,
+    seed: u64,
+    bar: &Bar,
+    through: &Through<'_>,
+) -> Result<OptimizeReport, HemoptError> {
+    let space = cfg.design_space()?;
+    space.check_box(&cfg.hem)?;
+    with_dimension!(
+        space.len(),
+        optimize_in(
+            cfg,
+            &space,
+            kind,
+            ObjectiveKind::Paper,
+            budget,
+            seed,
+            bar,
+            through
+        )
+    )
 }
 
 /// [`optimize`] for the objective `objective`.
@@ -131,11 +168,13 @@ pub fn optimize_with(
     space.check_box(&cfg.hem)?;
     with_dimension!(
         space.len(),
-        optimize_in(cfg, &space, kind, objective, budget, seed, bar)
+        optimize_in(cfg, &space, kind, objective, budget, seed, bar, &|e| e())
     )
 }
 
-/// [`optimize`] over the `N` variables of `space`.
+/// [`optimize`] over the `N` variables of `space`, each evaluation run through
+/// `through`.
+#[allow(clippy::too_many_arguments)]
 fn optimize_in<const N: usize>(
     cfg: &Config,
     space: &DesignSpace,
@@ -144,15 +183,16 @@ fn optimize_in<const N: usize>(
     budget: u64,
     seed: u64,
     bar: &Bar,
+    through: &Through<'_>,
 ) -> Result<OptimizeReport, HemoptError> {
-    let base = objective.evaluate(cfg, kind, &space.baseline())?;
+    let base = through(&|| objective.evaluate(cfg, kind, &space.baseline()))?;
     bar.baseline(base);
     let mut opts = DriverOptions::for_dimension(N);
     opts.config.budget = budget;
     let d_min = opts.config.d_min;
     let f = |x: &[f64; N]| -> Result<f64, HemoptError> {
         let d = space.point("design", x)?;
-        objective.evaluate(cfg, kind, &d)
+        through(&|| objective.evaluate(cfg, kind, &d))
     };
     let (lower, upper) = space.box_arrays::<N>();
     let out = minimize_fallible_observed(f, lower, upper, &opts, seed, |done, _, j| {

@@ -10,6 +10,7 @@ use crate::config::Config;
 use crate::error::HemoptError;
 use crate::models::ModelKind;
 use crate::progress::Progress;
+use crate::study::Through;
 
 /// The twelve HEM parameters of the parameter study (seed Section III), by the
 /// paper's symbols of the core's parameter list
@@ -119,6 +120,16 @@ pub struct StudyOutcome {
 
 /// The parameter study of Fig. 3 on model No. 1: curves and a ranking.
 pub fn parameter_study(cfg: &Config, s: &StudySettings) -> Result<StudyOutcome, HemoptError> {
+    parameter_study_through(cfg, s, &|e| e())
+}
+
+/// [`parameter_study`] with each steady-state run run through `through` (as an
+/// optimization's evaluations, [`Through`]).
+pub fn parameter_study_through(
+    cfg: &Config,
+    s: &StudySettings,
+    through: &Through<'_, SteadyPeak>,
+) -> Result<StudyOutcome, HemoptError> {
     // Every (parameter, factor, rpm) is independent: one flat parallel map, with
     // the baseline computed once.
     let mut variants: Vec<(String, f64, Config)> = Vec::new();
@@ -141,31 +152,29 @@ pub fn parameter_study(cfg: &Config, s: &StudySettings) -> Result<StudyOutcome, 
             }
         }
     }
-    let jobs: Vec<(usize, f64)> = (0..variants.len())
-        .flat_map(|v| s.rpms.iter().map(move |&r| (v, r)))
+    // The baseline's speeds first (`None`), then each variation's.
+    let jobs: Vec<(Option<usize>, f64)> = s
+        .rpms
+        .iter()
+        .map(|&r| (None, r))
+        .chain((0..variants.len()).flat_map(|v| s.rpms.iter().map(move |&r| (Some(v), r))))
         .collect();
     let design = DesignRatios::baseline();
-    let bar = s.progress.count(
-        "parameter study",
-        (s.rpms.len() + jobs.len()) as u64,
-        "steady-state runs",
-    );
-    let tick = || bar.inc();
-    let base: Vec<SteadyPeak> = s
-        .rpms
-        .par_iter()
-        .map(|&r| steady_peak(cfg, ModelKind::Full, &design, r, s.steady))
-        .inspect(|_| tick())
-        .collect::<Result<_, _>>()?;
-    let results: Vec<SteadyPeak> = jobs
-        .par_iter()
-        .map(|&(v, r)| steady_peak(&variants[v].2, ModelKind::Full, &design, r, s.steady))
-        .inspect(|_| tick())
-        .collect::<Result<_, _>>()?;
+    let bar = s
+        .progress
+        .count("parameter study", jobs.len() as u64, "steady-state runs");
+    let n = s.rpms.len();
+    let mut all = paced_map(&jobs, |&(v, r)| {
+        let c = v.and_then(|v| variants.get(v)).map_or(cfg, |v| &v.2);
+        let out = through(&|| steady_peak(c, ModelKind::Full, &design, r, s.steady));
+        bar.inc();
+        out
+    })?;
     drop(bar);
+    let results = all.split_off(n.min(all.len()));
+    let base = all;
     let mut curves = Vec::new();
     let mut ranking = Vec::new();
-    let n = s.rpms.len();
     for p in &s.parameters {
         let mut by_factor: Vec<(f64, Vec<SteadyPeak>)> = Vec::new();
         for &f in &s.factors {
@@ -221,6 +230,70 @@ pub fn parameter_study(cfg: &Config, s: &StudySettings) -> Result<StudyOutcome, 
     })
 }
 
+/// `f` over `items` on rayon's pool, the results in the order of `items`, or an
+/// error of one of them (no more items are started after an error).
+///
+/// Called from outside the pool (the command line's thread, or a thread of
+/// `reproduce` beside the optimizations), it hands the pool one item at a time
+/// and keeps no more items waiting than the pool has threads: the pool's
+/// threads never wait for one another at a barrier, and work handed to the
+/// pool meanwhile by other threads (an optimization's batch) waits behind at
+/// most that many items instead of behind the whole study. Inside the pool it
+/// is a plain parallel map.
+fn paced_map<T: Sync, R: Send, E: Send>(
+    items: &[T],
+    f: impl Fn(&T) -> Result<R, E> + Sync,
+) -> Result<Vec<R>, E> {
+    if rayon::current_thread_index().is_some() {
+        return items.par_iter().map(&f).collect();
+    }
+    let in_flight = rayon::current_num_threads().max(1);
+    let mut out: Vec<Option<R>> = items.iter().map(|_| None).collect();
+    let mut failed: Option<(usize, E)> = None;
+    let (tx, rx) = std::sync::mpsc::channel();
+    let f = &f;
+    rayon::in_place_scope(|scope| {
+        let mut next = items.iter().enumerate();
+        let mut pending = 0usize;
+        loop {
+            while pending < in_flight && failed.is_none() {
+                let Some((k, item)) = next.next() else { break };
+                let tx = tx.clone();
+                // A panic in `f` is carried back and raised here, on the
+                // caller's thread, rather than leaving this loop waiting.
+                scope.spawn(move |_| {
+                    let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| f(item)));
+                    let _ = tx.send((k, r));
+                });
+                pending += 1;
+            }
+            if pending == 0 {
+                break;
+            }
+            let Ok((k, r)) = rx.recv() else { break };
+            pending -= 1;
+            match r {
+                Ok(Ok(r)) => {
+                    if let Some(slot) = out.get_mut(k) {
+                        *slot = Some(r);
+                    }
+                }
+                // The first item in order among those that failed.
+                Ok(Err(e)) => {
+                    if failed.as_ref().is_none_or(|(j, _)| k < *j) {
+                        failed = Some((k, e));
+                    }
+                }
+                Err(panic) => std::panic::resume_unwind(panic),
+            }
+        }
+    });
+    match failed {
+        Some((_, e)) => Err(e),
+        None => Ok(out.into_iter().flatten().collect()),
+    }
+}
+
 /// `(mean, speeds used, speeds left out)` of `|b − a| / base` over the speeds at
 /// which all three runs reached steady state: an unsettled peak is not a
 /// steady-state one.
@@ -244,6 +317,36 @@ fn spread(a: &[SteadyPeak], b: &[SteadyPeak], base: &[SteadyPeak]) -> (f64, usiz
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+
+    #[test]
+    fn the_paced_map_keeps_the_order_and_stops_at_an_error() {
+        let items: Vec<usize> = (0..40).collect();
+        let square = |k: &usize| Ok::<_, usize>(k * k);
+        let want: Vec<usize> = items.iter().map(|k| k * k).collect();
+        // From outside the pool (this test's thread) and inside it.
+        assert_eq!(paced_map(&items, square), Ok(want.clone()));
+        let inside = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap()
+            .install(|| paced_map(&items, square));
+        assert_eq!(inside, Ok(want));
+        // Items 7 and 30 fail: the first of them is told, and the items after
+        // the failure are not all started.
+        let started = AtomicUsize::new(0);
+        let r = paced_map(&items, |&k| {
+            started.fetch_add(1, Ordering::Relaxed);
+            std::thread::sleep(std::time::Duration::from_millis(2));
+            if k == 7 || k == 30 {
+                Err(k)
+            } else {
+                Ok(k)
+            }
+        });
+        assert_eq!(r, Err(7));
+        assert!(started.load(Ordering::Relaxed) < items.len());
+    }
 
     #[test]
     fn the_spread_leaves_out_speeds_with_an_unsteady_run() {
