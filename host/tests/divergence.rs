@@ -11,7 +11,7 @@
 use std::process::Command;
 
 use hemopt::config::{Config, Method};
-use hemopt::dts_driver::{minimize_fallible, DriverOptions};
+use hemopt::dts_driver::{minimize_fallible_observed, DriverOptions};
 use hemopt::error::HemoptError;
 use hemopt::models::{self, ModelKind};
 use hemopt_core::hem::{DesignRatios, N_DESIGN, RATIO_MAX, RATIO_MIN};
@@ -159,10 +159,22 @@ fn the_optimizer_takes_a_failed_evaluation_as_worst_and_goes_on() {
     };
     let mut opts = DriverOptions::for_dimension(N_DESIGN);
     opts.config.budget = 40;
-    let out = minimize_fallible(f, [RATIO_MIN; N_DESIGN], [RATIO_MAX; N_DESIGN], &opts, 3).unwrap();
+    // A point asked again is told its kept value without a new simulation, so
+    // DTS may see a failure more often than the model failed.
+    let mut told_failed = 0;
+    let out = minimize_fallible_observed(
+        f,
+        [RATIO_MIN; N_DESIGN],
+        [RATIO_MAX; N_DESIGN],
+        &opts,
+        3,
+        |_, _, j| told_failed += u64::from(!j.is_finite()),
+    )
+    .unwrap();
     let failed = failed.into_inner();
     assert!(failed > 0, "no evaluation failed: the test proves nothing");
-    assert_eq!(out.non_finite, failed);
+    assert_eq!(out.non_finite, told_failed);
+    assert!(failed <= told_failed, "{failed} failed, {told_failed} told");
     assert_eq!(out.evaluations, 40, "the search stopped early");
     assert!(out.best.f.is_finite() && out.best.f > 0.0);
     assert!(
