@@ -168,7 +168,14 @@ pub fn run(ctx: &Ctx, a: &OptimizeArgs) -> Result<(), HemoptError> {
         if let Some(f) = &fidelity {
             s.push_str(&fidelity_text(f));
         }
-        let _ = writeln!(s, "model No. {}: {}", r.model, kind.objective_signal());
+        let _ = writeln!(s, "model No. {}: {}", r.model, objective.signal(kind));
+        if !objective.meets(r.global.objective) {
+            let _ = writeln!(
+                s,
+                "no design found meets the {} objective's constraints: keep the baseline",
+                objective.name()
+            );
+        }
         let _ = writeln!(s, "baseline objective {:.6e} {unit}", r.baseline_objective);
         let _ = writeln!(
             s,

@@ -65,6 +65,16 @@ impl ObjectiveKind {
         }
     }
 
+    /// What it measures in model `kind`, in words with the unit.
+    pub fn signal(self, kind: ModelKind) -> &'static str {
+        match self {
+            ObjectiveKind::Paper => kind.objective_signal(),
+            ObjectiveKind::TwoDuty => {
+                "run-up objective over the baseline's (J/J0, 1), with neither the idle nor the road duty worse than the baseline's and the static travel kept"
+            }
+        }
+    }
+
     /// Its unit in model `kind`.
     pub fn unit(self, kind: ModelKind) -> &'static str {
         match self {
