@@ -1098,8 +1098,10 @@ fn cases() -> Vec<Case> {
             "highway",
         ),
         cli(
-            "road duty on model No. 2",
-            &["objective", "--model", "2", "--duty", "road"],
+            "road time series of model No. 2",
+            &[
+                "simulate", "--model", "2", "--duty", "road", "--out", "d.csv",
+            ],
             "--duty",
             "model No. 2",
         ),

@@ -32,7 +32,7 @@ fn largest_relative_gap(rtol: f64) -> (f64, Vec<f64>, Vec<f64>) {
     let design = cfg.design_space().unwrap().baseline();
     let full = evaluate_duty(&cfg, &plan, &design).unwrap().measures;
     let reduced =
-        evaluate_reduced_duty(&cfg, ModelKind::Powertrain, &plan, &base, &design).unwrap();
+        evaluate_reduced_duty(&cfg, ModelKind::Powertrain, &plan, Some(&base), &design).unwrap();
     let a: Vec<f64> = full.mounts.iter().map(|m| m.rms_mm).collect();
     let b: Vec<f64> = reduced.mounts.iter().map(|m| m.rms_mm).collect();
     let gap = a

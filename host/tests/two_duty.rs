@@ -45,3 +45,51 @@ fn the_run_up_corner_fails_the_low_speed_duties_in_model_one() {
     assert!(two > 1e100, "infeasible beats no feasible value: {two}");
     assert_eq!(ObjectiveKind::TwoDuty.improvement_percent(1.0, two), 0.0);
 }
+
+#[test]
+fn objective_measures_models_two_and_three_under_the_low_speed_duties() {
+    use std::process::Command;
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = dir.path().join("short.toml");
+    std::fs::write(
+        &cfg,
+        "[idle]\nsettle_s = 0.5\nduration_s = 0.5\n[road]\nsettle_s = 0.5\nduration_s = 1.0\n",
+    )
+    .unwrap();
+    let run = |model: &str, duty: &str, ratios: &str| -> serde_json::Value {
+        let out = Command::new(env!("CARGO_BIN_EXE_hemopt"))
+            .args([
+                "objective",
+                "--model",
+                model,
+                "--duty",
+                duty,
+                "--ratios",
+                ratios,
+                "--json",
+            ])
+            .arg("--config")
+            .arg(&cfg)
+            .current_dir(dir.path())
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    for (model, mounts) in [("2", 3), ("3", 1)] {
+        for duty in ["idle", "road"] {
+            let b = run(model, duty, "1,1,1,1,1");
+            assert_eq!(b["improvement_percent"], 0.0, "{b}");
+            assert_eq!(b["objective_unit"], "N");
+            assert!(b["objective"].as_f64().unwrap() > 0.0, "{b}");
+            assert_eq!(b["mounts"].as_array().unwrap().len(), mounts);
+            let stiff = run(model, duty, "1.4,1,1,1,1");
+            assert_eq!(stiff["baseline_objective"], b["objective"], "one baseline");
+            assert_ne!(stiff["objective"], b["objective"], "the design matters");
+        }
+    }
+}

@@ -21,6 +21,7 @@ pub mod args;
 mod config_cmd;
 mod dts_bench;
 mod duty;
+mod duty_reduced;
 mod dynstiff;
 mod fit;
 mod modes;

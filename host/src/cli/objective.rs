@@ -43,9 +43,17 @@ pub fn run(ctx: &Ctx, a: &ObjectiveArgs) -> Result<(), HemoptError> {
         Some(text) => space.parse("--ratios", text)?,
         None => base.clone(),
     };
-    let duty = duty_of(a.duty.as_deref(), kind)?;
+    let duty = match a.duty.as_deref() {
+        Some(t) => Duty::parse("--duty", t)?,
+        None => Duty::RunUp,
+    };
     if duty != Duty::RunUp {
-        return super::duty::objective(ctx, duty, &space, &design);
+        return match kind {
+            models::ModelKind::Full => super::duty::objective(ctx, duty, &space, &design),
+            models::ModelKind::Powertrain | models::ModelKind::Single => {
+                super::duty_reduced::objective(ctx, kind, duty, &space, &design)
+            }
+        };
     }
     let runs = if design == base { 1.0 } else { 2.0 };
     ctx.admit(&work::evaluations(cfg, kind, runs))?;
@@ -123,24 +131,4 @@ pub fn run(ctx: &Ctx, a: &ObjectiveArgs) -> Result<(), HemoptError> {
         let _ = writeln!(s, "improvement                          = {imp:.3} %");
         emit(&s)
     }
-}
-
-/// The duty `--duty` names (the run-up without it); a duty other than the
-/// run-up needs model No. 1.
-pub(super) fn duty_of(text: Option<&str>, kind: models::ModelKind) -> Result<Duty, HemoptError> {
-    let duty = match text {
-        Some(t) => Duty::parse("--duty", t)?,
-        None => Duty::RunUp,
-    };
-    if duty != Duty::RunUp && kind != models::ModelKind::Full {
-        return Err(super::args::input(
-            "--duty",
-            format!(
-                "{} needs --model 1 (the vehicle on its road, with a driver's seat); model No. {} meets the low-speed duties on model No. 1's body in `optimize --objective two-duty` and `study duty`",
-                duty.name(),
-                kind.number()
-            ),
-        ));
-    }
-    Ok(duty)
 }

@@ -53,7 +53,7 @@ pub fn run(ctx: &Ctx, a: &SimulateArgs) -> Result<(), HemoptError> {
         Some(text) => space.parse("--ratios", text)?,
         None => space.baseline(),
     };
-    let duty = super::objective::duty_of(a.duty.as_deref(), kind)?;
+    let duty = duty_of(a.duty.as_deref(), kind)?;
     if duty != crate::models::duty::Duty::RunUp {
         return duty_series(ctx, a, duty, &space, &design);
     }
@@ -176,4 +176,29 @@ fn duty_series(
             m.seat_wk_rms_m_s2
         ))
     }
+}
+
+/// The duty `--duty` names (the run-up without it); the time series of a duty
+/// other than the run-up needs model No. 1.
+fn duty_of(
+    text: Option<&str>,
+    kind: crate::models::ModelKind,
+) -> Result<crate::models::duty::Duty, HemoptError> {
+    let duty = match text {
+        Some(t) => crate::models::duty::Duty::parse("--duty", t)?,
+        None => crate::models::duty::Duty::RunUp,
+    };
+    if duty != crate::models::duty::Duty::RunUp && kind != crate::models::ModelKind::Full {
+        return Err(super::args::input(
+            "--duty",
+            format!(
+                "the {} time series needs --model 1 (the vehicle on its road, with a driver's seat); `hemopt objective --model {} --duty {}` measures model No. {} under it",
+                duty.name(),
+                kind.number(),
+                duty.name(),
+                kind.number()
+            ),
+        ));
+    }
+    Ok(duty)
 }

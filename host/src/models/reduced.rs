@@ -29,7 +29,7 @@ use super::{run_samples, vertical_engine_force, AnyIntegrator, ModelKind, X_REF}
 use crate::config::Config;
 use crate::engine::EngineCoefficients;
 use crate::error::HemoptError;
-use crate::road::body::{BodyMotion, BODY_DOF};
+use crate::road::body::BodyMotion;
 use crate::vehicle::base::{BaseMaps, VerticalBase};
 use crate::vehicle::powertrain::{PowertrainModel, POWERTRAIN_STATES, POWERTRAIN_STATE_NAMES};
 use crate::vehicle::VehicleSolve;
@@ -73,16 +73,30 @@ pub struct ReducedMeasures {
 }
 
 /// The measures of `design` in model `kind` (No. 2 or No. 3) under `plan`, on
-/// `base` when the plan has a road (model No. 1 is `duty::evaluate_duty`'s).
+/// `base` when the plan has a road, which it then needs (model No. 1 is
+/// `duty::evaluate_duty`'s).
 pub fn evaluate_reduced_duty(
     cfg: &Config,
     kind: ModelKind,
     plan: &DutyPlan,
-    base: &ReducedBase,
+    base: Option<&ReducedBase>,
     design: &dyn Design<f64>,
 ) -> Result<ReducedMeasures, HemoptError> {
     let frac = cfg.integrator.atol_frac;
-    let on_road = plan.road.is_some();
+    let base = match (plan.road.is_some(), base) {
+        (true, Some(b)) => Some(b),
+        (true, None) => {
+            return Err(HemoptError::Input {
+                field: "--duty".into(),
+                message: format!(
+                    "{} on model No. {} needs model No. 1's body motion on the road",
+                    plan.duty.name(),
+                    kind.number()
+                ),
+            })
+        }
+        (false, _) => None,
+    };
     match kind {
         ModelKind::Single => {
             let hem = cfg.hem.params()?.with_design(design)?;
@@ -94,12 +108,15 @@ pub fn evaluate_reduced_duty(
             let m = cfg.single_model(hem, plan.profile, &forcing)?;
             let atol = m.atol(X_REF, frac);
             let integ = AnyIntegrator::<SINGLE_STATES, SingleSolve<f64>>::from_config(cfg, atol)?;
-            let vertical = VerticalBase::new(
-                base.motion.clone(),
-                &if on_road { base.maps } else { still(base.maps) },
-            );
-            let m = m.on_base(&vertical);
-            measure(&m, integ, plan, &SINGLE_STATE_NAMES, |y| vec![y[0]])
+            let compression = |y: &[f64; SINGLE_STATES]| vec![y[0]];
+            match base {
+                Some(b) => {
+                    let vertical = VerticalBase::new(b.motion.clone(), &b.maps);
+                    let m = m.on_base(&vertical);
+                    measure(&m, integ, plan, &SINGLE_STATE_NAMES, compression)
+                }
+                None => measure(&m, integ, plan, &SINGLE_STATE_NAMES, compression),
+            }
         }
         ModelKind::Powertrain => {
             let forcing = if plan.engine_on {
@@ -115,8 +132,8 @@ pub fn evaluate_reduced_duty(
                 plan.profile,
             )
             .map_err(HemoptError::Vehicle)?;
-            if on_road {
-                m = m.on_base(base.motion.clone(), &base.maps);
+            if let Some(b) = base {
+                m = m.on_base(b.motion.clone(), &b.maps);
             }
             let atol = m.atol(X_REF, frac);
             let integ = AnyIntegrator::<POWERTRAIN_STATES, VehicleSolve>::from_config(cfg, atol)?;
@@ -128,14 +145,6 @@ pub fn evaluate_reduced_duty(
             field: "--model".into(),
             message: "model No. 1's duties are measured by `duty::evaluate_duty`".into(),
         }),
-    }
-}
-
-/// Maps that carry nothing: the base stands still.
-fn still(maps: BaseMaps) -> BaseMaps {
-    BaseMaps {
-        vertical: [0.0; BODY_DOF],
-        ..maps
     }
 }
 

@@ -203,8 +203,8 @@ fn low_speed(
         }
         Some(b) => {
             let (i, r) = rayon::join(
-                || evaluate_reduced_duty(cfg, kind, idle, b, design),
-                || evaluate_reduced_duty(cfg, kind, road, b, design),
+                || evaluate_reduced_duty(cfg, kind, idle, Some(b), design),
+                || evaluate_reduced_duty(cfg, kind, road, Some(b), design),
             );
             Ok((i?.force_wk_rms_n, shake_mm(&r?.mounts)))
         }

@@ -1,0 +1,142 @@
+//! `hemopt objective --model 2|3 --duty idle|road|idle+road`: models No. 2 and
+//! No. 3 under the low-speed duties (`models::reduced`), their base moving on the
+//! road as model No. 1's body did with the baseline mounts; measured by the
+//! `W_k`-weighted RMS of the force they transmit and their mounts' motion.
+
+use std::fmt::Write as _;
+
+use hemopt_core::objective::improvement_percent;
+use serde_json::json;
+
+use super::{work, Ctx};
+use crate::config::{DesignPoint, DesignSpace};
+use crate::error::HemoptError;
+use crate::models::duty::{Duty, DutyPlan};
+use crate::models::reduced::{evaluate_reduced_duty, record_body_motion, ReducedMeasures};
+use crate::models::ModelKind;
+use crate::output::stdout::{emit, emit_json};
+
+/// What the objective measures, with its unit.
+pub const REDUCED_SIGNAL: &str =
+    "vertical force transmitted to the base, ISO 2631-1 W_k-weighted RMS (N)";
+
+/// `hemopt objective --model 2|3 --duty …`.
+pub fn objective(
+    ctx: &Ctx,
+    kind: ModelKind,
+    duty: Duty,
+    space: &DesignSpace,
+    design: &DesignPoint,
+) -> Result<(), HemoptError> {
+    let cfg = &ctx.cfg;
+    let plan = DutyPlan::new(cfg, duty)?;
+    // The design, the baseline and (on the road) model No. 1's body: three runs
+    // at most, each counted as model No. 1's (an upper bound).
+    ctx.admit(&work::simulations(
+        cfg,
+        ModelKind::Full,
+        3.0,
+        plan.seconds(),
+        "shorten the duty's duration_s or settle_s or change that setting",
+    ))?;
+    let base = space.baseline();
+    let in_run = |d: &DesignPoint, e: HemoptError| super::duty::in_run(cfg, &plan, space, d, e);
+    let body = match plan.road {
+        Some(_) => Some(record_body_motion(cfg, &plan).map_err(|e| in_run(&base, e))?),
+        None => None,
+    };
+    let eval = |d: &DesignPoint| -> Result<ReducedMeasures, HemoptError> {
+        evaluate_reduced_duty(cfg, kind, &plan, body.as_ref(), d).map_err(|e| in_run(d, e))
+    };
+    let (m0, m) = if *design == base {
+        let m = eval(design)?;
+        (m.clone(), m)
+    } else {
+        let (a, b) = rayon::join(|| eval(&base), || eval(design));
+        (a?, b?)
+    };
+    let j0 = m0.force_wk_rms_n;
+    if !(j0.is_finite() && j0 >= f64::MIN_POSITIVE) {
+        return Err(HemoptError::Numerical {
+            context: format!("model No. {}, duty {}", kind.number(), duty.name()),
+            message: format!(
+                "the baseline design transmits a W_k RMS force of {} N: no excitation reaches the base (check [idle] rpm, [road] and the engine's configuration), so no improvement can be given",
+                crate::error::num(j0)
+            ),
+        });
+    }
+    let imp = improvement_percent(j0, m.force_wk_rms_n);
+    let vars = crate::design::describe(cfg, kind, space, &design.ratios());
+    let change = |x: f64, x0: f64| 100.0 * (x - x0) / x0;
+    let cond = super::duty::conditions(cfg, &plan);
+    if ctx.json {
+        let mounts: Vec<_> = m
+            .mounts
+            .iter()
+            .zip(&m0.mounts)
+            .enumerate()
+            .map(|(i, (a, b))| {
+                json!({
+                    "mount": i + 1,
+                    "relative_motion_rms_mm": a.rms_mm,
+                    "relative_motion_peak_mm": a.peak_mm,
+                    "baseline_relative_motion_rms_mm": b.rms_mm,
+                    "rms_change_percent": change(a.rms_mm, b.rms_mm),
+                })
+            })
+            .collect();
+        emit_json(&json!({
+            "model": kind.number(),
+            "duty": duty.name(),
+            "conditions": cond,
+            "ratios": design.ratios(),
+            "design": vars,
+            "objective": m.force_wk_rms_n,
+            "objective_unit": "N",
+            "baseline_objective": j0,
+            "improvement_percent": imp,
+            "signal": REDUCED_SIGNAL,
+            "shake_rms_mm": crate::study::duty::shake_mm(&m.mounts),
+            "baseline_shake_rms_mm": crate::study::duty::shake_mm(&m0.mounts),
+            "mounts": mounts,
+            "window_s": [plan.window.t_start(), plan.window.t_end()],
+            "steps": m.stats.steps,
+            "rhs_evaluations": m.stats.rhs_evals,
+        }))
+    } else {
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "model No. {}, duty {}: {REDUCED_SIGNAL}",
+            kind.number(),
+            duty.name()
+        );
+        let _ = writeln!(s, "  {cond}");
+        if plan.road.is_some() {
+            let _ = writeln!(
+                s,
+                "  the base moves as model No. 1's body on this road with the baseline mounts"
+            );
+        }
+        s.push_str(&crate::report::design::text(&vars));
+        let _ = writeln!(s, "objective (force W_k RMS) = {:.6e} N", m.force_wk_rms_n);
+        let _ = writeln!(s, "baseline objective        = {j0:.6e} N");
+        let _ = writeln!(s, "improvement               = {imp:.3} %");
+        let _ = writeln!(
+            s,
+            "mount relative motion along the axis, engine against base (RMS, peak):"
+        );
+        for (i, (a, b)) in m.mounts.iter().zip(&m0.mounts).enumerate() {
+            let _ = writeln!(
+                s,
+                "  mount {}: {:.4} mm, {:.4} mm (baseline RMS {:.4} mm: {:+.1} %)",
+                i + 1,
+                a.rms_mm,
+                a.peak_mm,
+                b.rms_mm,
+                change(a.rms_mm, b.rms_mm)
+            );
+        }
+        emit(&s)
+    }
+}
