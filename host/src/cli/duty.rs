@@ -5,12 +5,14 @@
 use std::fmt::Write as _;
 
 use hemopt_core::objective::improvement_percent;
-use serde_json::json;
+use serde_json::{json, Value};
 
 use super::{work, Ctx};
 use crate::config::{Config, DesignPoint, DesignSpace};
 use crate::error::{design_context, HemoptError, SpeedAt};
-use crate::models::duty::{evaluate_duty, Duty, DutyEvaluation, DutyMeasures, DutyPlan};
+use crate::models::duty::{
+    evaluate_duty, Duty, DutyEvaluation, DutyMeasures, DutyPlan, MountMotion,
+};
 use crate::models::{self, ModelKind};
 use crate::output::stdout::{emit, emit_json};
 
@@ -126,7 +128,6 @@ pub fn objective(
     let vars = crate::design::describe(cfg, ModelKind::Full, space, &design.ratios());
     let statics = crate::modes::statics::check_model(cfg, ModelKind::Full, design)
         .map_err(HemoptError::Vehicle)?;
-    let change = |x: f64, x0: f64| 100.0 * (x - x0) / x0;
     let names: Vec<&str> = cfg
         .vehicle
         .powertrain
@@ -136,24 +137,7 @@ pub fn objective(
         .collect();
     let cond = conditions(cfg, &plan);
     if ctx.json {
-        let mounts: Vec<_> = m
-            .mounts
-            .iter()
-            .zip(&m0.mounts)
-            .enumerate()
-            .map(|(i, (a, b))| {
-                json!({
-                    "mount": i + 1,
-                    "name": names.get(i),
-                    "relative_motion_rms_mm": a.rms_mm,
-                    "relative_motion_peak_mm": a.peak_mm,
-                    "baseline_relative_motion_rms_mm": b.rms_mm,
-                    "baseline_relative_motion_peak_mm": b.peak_mm,
-                    "rms_change_percent": change(a.rms_mm, b.rms_mm),
-                    "peak_change_percent": change(a.peak_mm, b.peak_mm),
-                })
-            })
-            .collect();
+        let mounts = mounts_json(&m.mounts, &m0.mounts, &names);
         emit_json(&json!({
             "model": 1,
             "duty": duty.name(),
@@ -193,24 +177,61 @@ pub fn objective(
             m0.objective()
         );
         let _ = writeln!(s, "improvement              = {imp:.3} %");
+        mounts_text(&mut s, &m.mounts, &m0.mounts, &names, "body");
+        emit(&s)
+    }
+}
+
+/// Change of `x` against `x0` (%).
+fn change(x: f64, x0: f64) -> f64 {
+    100.0 * (x - x0) / x0
+}
+
+/// Each mount's relative motion against the baseline's, as `--json` gives it.
+pub fn mounts_json(m: &[MountMotion], m0: &[MountMotion], names: &[&str]) -> Vec<Value> {
+    m.iter()
+        .zip(m0)
+        .enumerate()
+        .map(|(i, (a, b))| {
+            json!({
+                "mount": i + 1,
+                "name": names.get(i),
+                "relative_motion_rms_mm": a.rms_mm,
+                "relative_motion_peak_mm": a.peak_mm,
+                "baseline_relative_motion_rms_mm": b.rms_mm,
+                "baseline_relative_motion_peak_mm": b.peak_mm,
+                "rms_change_percent": change(a.rms_mm, b.rms_mm),
+                "peak_change_percent": change(a.peak_mm, b.peak_mm),
+            })
+        })
+        .collect()
+}
+
+/// Each mount's relative motion against the baseline's, a line each, the motion
+/// of the engine against its `base` (body or base).
+pub fn mounts_text(
+    s: &mut String,
+    m: &[MountMotion],
+    m0: &[MountMotion],
+    names: &[&str],
+    base: &str,
+) {
+    let _ = writeln!(
+        s,
+        "mount relative motion along the axis, engine against {base} (RMS, peak):"
+    );
+    for (i, (a, b)) in m.iter().zip(m0).enumerate() {
         let _ = writeln!(
             s,
-            "mount relative motion along the axis, engine against body (RMS, peak):"
+            "  mount {} ({}): {:.4} mm, {:.4} mm (baseline {:.4} mm, {:.4} mm: {:+.1} %, {:+.1} %)",
+            i + 1,
+            names.get(i).copied().unwrap_or(""),
+            a.rms_mm,
+            a.peak_mm,
+            b.rms_mm,
+            b.peak_mm,
+            change(a.rms_mm, b.rms_mm),
+            change(a.peak_mm, b.peak_mm)
         );
-        for (i, (a, b)) in m.mounts.iter().zip(&m0.mounts).enumerate() {
-            let _ = writeln!(
-                s,
-                "  mount {} ({}): {:.4} mm, {:.4} mm (baseline {:.4} mm, {:.4} mm: {:+.1} %, {:+.1} %)",
-                i + 1,
-                names.get(i).copied().unwrap_or(""),
-                a.rms_mm,
-                a.peak_mm,
-                b.rms_mm,
-                b.peak_mm,
-                change(a.rms_mm, b.rms_mm),
-                change(a.peak_mm, b.peak_mm)
-            );
-        }
-        emit(&s)
     }
 }

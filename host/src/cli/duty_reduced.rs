@@ -67,24 +67,20 @@ pub fn objective(
     }
     let imp = improvement_percent(j0, m.force_wk_rms_n);
     let vars = crate::design::describe(cfg, kind, space, &design.ratios());
-    let change = |x: f64, x0: f64| 100.0 * (x - x0) / x0;
-    let cond = super::duty::conditions(cfg, &plan);
-    if ctx.json {
-        let mounts: Vec<_> = m
+    // Model No. 2's mounts are the vehicle's; model No. 3's one stands for them.
+    let names: Vec<&str> = match kind {
+        ModelKind::Single => vec!["model No. 3's mount"],
+        ModelKind::Powertrain | ModelKind::Full => cfg
+            .vehicle
+            .powertrain
             .mounts
             .iter()
-            .zip(&m0.mounts)
-            .enumerate()
-            .map(|(i, (a, b))| {
-                json!({
-                    "mount": i + 1,
-                    "relative_motion_rms_mm": a.rms_mm,
-                    "relative_motion_peak_mm": a.peak_mm,
-                    "baseline_relative_motion_rms_mm": b.rms_mm,
-                    "rms_change_percent": change(a.rms_mm, b.rms_mm),
-                })
-            })
-            .collect();
+            .map(|mc| mc.name.as_str())
+            .collect(),
+    };
+    let cond = super::duty::conditions(cfg, &plan);
+    if ctx.json {
+        let mounts = super::duty::mounts_json(&m.mounts, &m0.mounts, &names);
         emit_json(&json!({
             "model": kind.number(),
             "duty": duty.name(),
@@ -122,21 +118,7 @@ pub fn objective(
         let _ = writeln!(s, "objective (force W_k RMS) = {:.6e} N", m.force_wk_rms_n);
         let _ = writeln!(s, "baseline objective        = {j0:.6e} N");
         let _ = writeln!(s, "improvement               = {imp:.3} %");
-        let _ = writeln!(
-            s,
-            "mount relative motion along the axis, engine against base (RMS, peak):"
-        );
-        for (i, (a, b)) in m.mounts.iter().zip(&m0.mounts).enumerate() {
-            let _ = writeln!(
-                s,
-                "  mount {}: {:.4} mm, {:.4} mm (baseline RMS {:.4} mm: {:+.1} %)",
-                i + 1,
-                a.rms_mm,
-                a.peak_mm,
-                b.rms_mm,
-                change(a.rms_mm, b.rms_mm)
-            );
-        }
+        super::duty::mounts_text(&mut s, &m.mounts, &m0.mounts, &names, "base");
         emit(&s)
     }
 }

@@ -138,21 +138,7 @@ pub fn optimize_through(
     bar: &Bar,
     through: &Through<'_>,
 ) -> Result<OptimizeReport, HemoptError> {
-    let space = cfg.design_space()?;
-    space.check_box(&cfg.hem)?;
-    with_dimension!(
-        space.len(),
-        optimize_in(
-            cfg,
-            &space,
-            kind,
-            ObjectiveKind::Paper,
-            budget,
-            seed,
-            bar,
-            through
-        )
-    )
+    optimize_with_through(cfg, kind, ObjectiveKind::Paper, budget, seed, bar, through)
 }
 
 /// [`optimize`] for the objective `objective`.
@@ -164,11 +150,24 @@ pub fn optimize_with(
     seed: u64,
     bar: &Bar,
 ) -> Result<OptimizeReport, HemoptError> {
+    optimize_with_through(cfg, kind, objective, budget, seed, bar, &|e| e())
+}
+
+/// [`optimize_with`], each evaluation run through `through`.
+fn optimize_with_through(
+    cfg: &Config,
+    kind: ModelKind,
+    objective: ObjectiveKind,
+    budget: u64,
+    seed: u64,
+    bar: &Bar,
+    through: &Through<'_>,
+) -> Result<OptimizeReport, HemoptError> {
     let space = cfg.design_space()?;
     space.check_box(&cfg.hem)?;
     with_dimension!(
         space.len(),
-        optimize_in(cfg, &space, kind, objective, budget, seed, bar, &|e| e())
+        optimize_in(cfg, &space, kind, objective, budget, seed, bar, through)
     )
 }
 
