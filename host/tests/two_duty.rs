@@ -93,3 +93,29 @@ fn objective_measures_models_two_and_three_under_the_low_speed_duties() {
         }
     }
 }
+
+#[test]
+fn a_road_that_moves_nothing_is_refused_by_name() {
+    use std::process::Command;
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = dir.path().join("smooth.toml");
+    std::fs::write(&cfg, "[road]\nclass = \"smooth\"\n").unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_hemopt"))
+        .args([
+            "optimize",
+            "--model",
+            "3",
+            "--objective",
+            "two-duty",
+            "--budget",
+            "3",
+        ])
+        .arg("--config")
+        .arg(&cfg)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("road shake is 0 mm"), "{err}");
+    assert!(out.stdout.is_empty());
+}

@@ -242,6 +242,29 @@ pub(super) fn plans(
         }
     };
     let body = if kind == ModelKind::Full { None } else { body };
+    for (what, unit, v) in [
+        ("run-up objective", kind.objective_unit(), j0),
+        (
+            "idle measure",
+            if kind == ModelKind::Full {
+                "m/s^2"
+            } else {
+                "N"
+            },
+            i0,
+        ),
+        ("road shake", "mm", r0),
+    ] {
+        if !(v.is_finite() && v >= f64::MIN_POSITIVE) {
+            return Err(HemoptError::Numerical {
+                context: format!("model No. {}, the duties' baseline", kind.number()),
+                message: format!(
+                    "the baseline design's {what} is {} {unit}: nothing excites it (check [idle] rpm, [road] class and obstacle, and the engine's configuration), so no ratio to it can be formed",
+                    crate::error::num(v)
+                ),
+            });
+        }
+    }
     Ok(Plans {
         kind,
         base: DutyBaseline {
