@@ -23,7 +23,7 @@ use std::sync::Mutex;
 
 use serde::Serialize;
 
-use super::duty::{measure, plans, value, DutyDesign, Memo, Plans};
+use super::duty_measure::{measure, plans, value, DutyDesign, Memo, Plans};
 use crate::config::{Config, DesignSpace};
 use crate::constrained::{decode, Decoded};
 use crate::dts_driver::{minimize_fallible_observed, DriverOptions, DtsOutcome};

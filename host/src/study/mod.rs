@@ -1,14 +1,16 @@
 //! The paper's studies: the optimization of each model (Section IV, here), the
 //! steady state at constant speed ([`steady`]), the parameter study of Fig. 3
 //! (Section III, [`params`]) and the run-up curves of Fig. 4 (Section V,
-//! [`runup`]); beyond the paper, every duty of the mount at once ([`duty`]) and
-//! the paper's question under every duty ([`duty_models`]);
+//! [`runup`]); beyond the paper, one design under every duty in any model
+//! ([`duty_measure`]), every duty of the mount at once ([`duty`]) and the
+//! paper's question under every duty ([`duty_models`]);
 //! what a search minimizes ([`objective`]); the multi-fidelity strategy and its
 //! comparison with plain DTS and the transfer ([`fidelity`]); the stages of a
 //! reproduction side by side on one pool, metered ([`stages`]). Table I and the
 //! whole reproduction are `reproduce`.
 
 pub mod duty;
+pub mod duty_measure;
 pub mod duty_models;
 pub mod fidelity;
 pub mod objective;

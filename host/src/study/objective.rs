@@ -18,7 +18,7 @@ use serde::Serialize;
 
 use hemopt_core::objective::improvement_percent;
 
-use super::duty::{measure_design, plans, value, Plans};
+use super::duty_measure::{measure_design, plans, value, Plans};
 use super::duty_models::TWO_DUTY_LEVEL;
 use crate::config::Config;
 use crate::constrained::{decode, Decoded};
