@@ -5,6 +5,10 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
+mod common;
+
+use common::{hemopt, stderr};
+
 use hemopt::models::ModelKind;
 use hemopt::study::duty::quick_config;
 use hemopt::study::ObjectiveKind;
@@ -48,17 +52,16 @@ fn the_run_up_corner_fails_the_low_speed_duties_in_model_one() {
 
 #[test]
 fn objective_measures_models_two_and_three_under_the_low_speed_duties() {
-    use std::process::Command;
     let dir = tempfile::tempdir().unwrap();
-    let cfg = dir.path().join("short.toml");
     std::fs::write(
-        &cfg,
+        dir.path().join("short.toml"),
         "[idle]\nsettle_s = 0.5\nduration_s = 0.5\n[road]\nsettle_s = 0.5\nduration_s = 1.0\n",
     )
     .unwrap();
     let run = |model: &str, duty: &str, ratios: &str| -> serde_json::Value {
-        let out = Command::new(env!("CARGO_BIN_EXE_hemopt"))
-            .args([
+        let out = hemopt(
+            dir.path(),
+            &[
                 "objective",
                 "--model",
                 model,
@@ -67,17 +70,11 @@ fn objective_measures_models_two_and_three_under_the_low_speed_duties() {
                 "--ratios",
                 ratios,
                 "--json",
-            ])
-            .arg("--config")
-            .arg(&cfg)
-            .current_dir(dir.path())
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
+                "--config",
+                "short.toml",
+            ],
         );
+        assert!(out.status.success(), "{}", stderr(&out));
         serde_json::from_slice(&out.stdout).unwrap()
     };
     for (model, mounts) in [("2", 3), ("3", 1)] {
@@ -96,12 +93,15 @@ fn objective_measures_models_two_and_three_under_the_low_speed_duties() {
 
 #[test]
 fn a_road_that_moves_nothing_is_refused_by_name() {
-    use std::process::Command;
     let dir = tempfile::tempdir().unwrap();
-    let cfg = dir.path().join("smooth.toml");
-    std::fs::write(&cfg, "[road]\nclass = \"smooth\"\n").unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_hemopt"))
-        .args([
+    std::fs::write(
+        dir.path().join("smooth.toml"),
+        "[road]\nclass = \"smooth\"\n",
+    )
+    .unwrap();
+    let out = hemopt(
+        dir.path(),
+        &[
             "optimize",
             "--model",
             "3",
@@ -109,12 +109,11 @@ fn a_road_that_moves_nothing_is_refused_by_name() {
             "two-duty",
             "--budget",
             "3",
-        ])
-        .arg("--config")
-        .arg(&cfg)
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
+            "--config",
+            "smooth.toml",
+        ],
+    );
+    let err = stderr(&out);
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(err.contains("road shake is 0 mm"), "{err}");
     assert!(out.stdout.is_empty());
