@@ -42,16 +42,18 @@ fn a_closed_stdout_ends_the_run_quietly_with_status_141() {
         &["config", "--print-default"][..],
         &["--help"][..],
     ] {
-        let mut child = Command::new(bin())
+        // The reader is gone before the program starts, as in `| true` once
+        // `true` has exited: every write meets a closed pipe, whatever the timing.
+        let (reader, writer) = std::io::pipe().unwrap();
+        drop(reader);
+        let child = Command::new(bin())
             .args(args)
             .current_dir(dir.path())
             .stdin(Stdio::null())
-            .stdout(Stdio::piped())
+            .stdout(writer)
             .stderr(Stdio::piped())
             .spawn()
             .unwrap();
-        // The reader goes away before the program writes: as `| true`.
-        drop(child.stdout.take());
         let out = child.wait_with_output().unwrap();
         assert_eq!(out.status.code(), Some(141), "{args:?}: {}", stderr(&out));
         assert!(out.stderr.is_empty(), "{args:?}: {}", stderr(&out));
