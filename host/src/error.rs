@@ -364,17 +364,41 @@ pub fn integrator_hint(fixed_step: bool, rtol: f64, h_max_s: f64, rk4_step_s: f6
 /// excitation reaches the output) or below the smallest normal number is a
 /// failure of the run (exit status 1), not `NaN %`.
 pub fn check_baseline(model: u8, j0: f64) -> Result<(), HemoptError> {
-    if j0.is_finite() && j0 >= f64::MIN_POSITIVE {
-        Ok(())
-    } else {
-        Err(HemoptError::Numerical {
-            context: format!("model No. {model}"),
-            message: format!(
-                "the baseline design's objective is {}: no excitation reaches the output (check single.force_fraction and the engine's configuration), so no improvement can be given",
-                num(j0)
-            ),
-        })
+    check_reference(
+        format!("model No. {model}"),
+        "objective",
+        j0,
+        "",
+        "single.force_fraction and the engine's configuration",
+    )
+}
+
+/// A ratio or an improvement needs a positive reference: the baseline design's
+/// `what` (in `unit`) of zero or below the smallest normal number — nothing
+/// excites it — is a failure of the run (exit status 1) that names what to
+/// `check`, not `NaN`.
+pub fn check_reference(
+    context: String,
+    what: &str,
+    value: f64,
+    unit: &str,
+    check: &str,
+) -> Result<(), HemoptError> {
+    if value.is_finite() && value >= f64::MIN_POSITIVE {
+        return Ok(());
     }
+    let unit = if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {unit}")
+    };
+    Err(HemoptError::Numerical {
+        context,
+        message: format!(
+            "the baseline design's {what} is {}{unit}: no excitation reaches it (check {check}), so no improvement or ratio can be given",
+            num(value)
+        ),
+    })
 }
 
 impl HemoptError {

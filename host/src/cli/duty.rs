@@ -114,15 +114,13 @@ pub fn objective(
         (r0?, r1?)
     };
     let j0 = m0.objective();
-    if !(j0.is_finite() && j0 >= f64::MIN_POSITIVE) {
-        return Err(HemoptError::Numerical {
-            context: format!("model No. 1, duty {}", duty.name()),
-            message: format!(
-                "the baseline design's seat W_k RMS is {} m/s^2: no excitation reaches the seat (check [idle] rpm, [road] and the engine's configuration), so no improvement can be given",
-                crate::error::num(j0)
-            ),
-        });
-    }
+    crate::error::check_reference(
+        format!("model No. 1, duty {}", duty.name()),
+        "seat W_k RMS",
+        j0,
+        "m/s^2",
+        "[idle] rpm, [road] and the engine's configuration",
+    )?;
     let m = e.measures;
     let imp = improvement_percent(m0.objective(), m.objective());
     let vars = crate::design::describe(cfg, ModelKind::Full, space, &design.ratios());

@@ -56,15 +56,13 @@ pub fn objective(
         (a?, b?)
     };
     let j0 = m0.force_wk_rms_n;
-    if !(j0.is_finite() && j0 >= f64::MIN_POSITIVE) {
-        return Err(HemoptError::Numerical {
-            context: format!("model No. {}, duty {}", kind.number(), duty.name()),
-            message: format!(
-                "the baseline design transmits a W_k RMS force of {} N: no excitation reaches the base (check [idle] rpm, [road] and the engine's configuration), so no improvement can be given",
-                crate::error::num(j0)
-            ),
-        });
-    }
+    crate::error::check_reference(
+        format!("model No. {}, duty {}", kind.number(), duty.name()),
+        "transmitted force's W_k RMS",
+        j0,
+        "N",
+        "[idle] rpm, [road] and the engine's configuration",
+    )?;
     let imp = improvement_percent(j0, m.force_wk_rms_n);
     let vars = crate::design::describe(cfg, kind, space, &design.ratios());
     // Model No. 2's mounts are the vehicle's; model No. 3's one stands for them.

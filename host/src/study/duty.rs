@@ -142,7 +142,7 @@ fn study_in<const N: usize>(
     opts.config.budget = settings.budget;
     let mut runs = Vec::with_capacity(settings.levels.len());
     for &level in &settings.levels {
-        let limit = p.base.travel_limit_mm;
+        let limit = p.travel_limit_mm;
         let f = |x: &[f64; N]| -> Result<f64, HemoptError> {
             measure(cfg, space, &p, &memo, x).map(|d| value(&d, level, limit))
         };
@@ -161,7 +161,7 @@ fn study_in<const N: usize>(
         own.push(match run {
             Some(r) => r.2.clone(),
             None => {
-                let limit = p.base.travel_limit_mm;
+                let limit = p.travel_limit_mm;
                 let f = |x: &[f64; N]| -> Result<f64, HemoptError> {
                     measure(cfg, space, &p, &memo, x).map(|d| value(&d, level, limit))
                 };
@@ -216,7 +216,7 @@ fn study_in<const N: usize>(
         .min_by(|(_, a), (_, b)| a.runup_ratio.total_cmp(&b.runup_ratio))
         .map(|(i, _)| i);
     Ok(DutyStudy {
-        baseline: p.base,
+        baseline: p.baseline(),
         designs,
         sub_problems,
         front: fr,

@@ -74,8 +74,26 @@ pub(crate) struct Plans {
     body: Option<ReducedBase>,
     /// The baseline's run-up objective, idle measure and road shake in this model.
     refs: [f64; 3],
-    /// Model No. 1's baseline, in the user's terms.
-    pub(crate) base: DutyBaseline,
+    /// The baseline's largest static mount deflection (mm).
+    static_deflection_mm: f64,
+    /// The static travel limit (mm).
+    pub(crate) travel_limit_mm: f64,
+}
+
+impl Plans {
+    /// Model No. 1's baseline in the user's terms (the plans of model No. 1: its
+    /// idle measure is the seat's).
+    pub(crate) fn baseline(&self) -> DutyBaseline {
+        let [j0, i0, r0] = self.refs;
+        DutyBaseline {
+            runup_objective: j0,
+            objective_unit: self.kind.objective_unit(),
+            idle_seat_wk_rms_m_s2: i0,
+            road_shake_rms_mm: r0,
+            static_deflection_mm: self.static_deflection_mm,
+            travel_limit_mm: self.travel_limit_mm,
+        }
+    }
 }
 
 /// The shake of a road run: the RMS over the mounts of each one's RMS motion (mm).
@@ -143,40 +161,28 @@ pub(crate) fn plans(
         }
     };
     let body = if kind == ModelKind::Full { None } else { body };
+    let idle_unit = match kind {
+        ModelKind::Full => "m/s^2",
+        ModelKind::Powertrain | ModelKind::Single => "N",
+    };
     for (what, unit, v) in [
         ("run-up objective", kind.objective_unit(), j0),
-        (
-            "idle measure",
-            if kind == ModelKind::Full {
-                "m/s^2"
-            } else {
-                "N"
-            },
-            i0,
-        ),
+        ("idle measure", idle_unit, i0),
         ("road shake", "mm", r0),
     ] {
-        if !(v.is_finite() && v >= f64::MIN_POSITIVE) {
-            return Err(HemoptError::Numerical {
-                context: format!("model No. {}, the duties' baseline", kind.number()),
-                message: format!(
-                    "the baseline design's {what} is {} {unit}: nothing excites it (check [idle] rpm, [road] class and obstacle, and the engine's configuration), so no ratio to it can be formed",
-                    crate::error::num(v)
-                ),
-            });
-        }
+        crate::error::check_reference(
+            format!("model No. {}, the duties' baseline", kind.number()),
+            what,
+            v,
+            unit,
+            "[idle] rpm, [road] class and obstacle, and the engine's configuration",
+        )?;
     }
     Ok(Plans {
         kind,
-        base: DutyBaseline {
-            runup_objective: j0,
-            objective_unit: kind.objective_unit(),
-            idle_seat_wk_rms_m_s2: i0,
-            road_shake_rms_mm: r0,
-            static_deflection_mm,
-            travel_limit_mm,
-        },
         refs: [j0, i0, r0],
+        static_deflection_mm,
+        travel_limit_mm,
         idle,
         road,
         body,

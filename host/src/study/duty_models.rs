@@ -107,7 +107,7 @@ pub(super) fn compare<const N: usize>(
     bar: &Bar,
 ) -> Result<Vec<ModelOutcome>, HemoptError> {
     let (lower, upper) = space.box_arrays::<N>();
-    let limit = full.base.travel_limit_mm;
+    let limit = full.travel_limit_mm;
     let body: ReducedBase = crate::models::reduced::record_body_motion(cfg, &full.road)?;
     let in_full = |x: &[f64; N]| measure(cfg, space, full, full_memo, x);
     let mut rows = Vec::new();

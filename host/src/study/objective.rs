@@ -115,7 +115,7 @@ impl ObjectiveKind {
             ObjectiveKind::TwoDuty => {
                 let p = two_duty_plans(cfg, kind)?;
                 let d = measure_design(cfg, &p, design, &[])?;
-                Ok(value(&d, TWO_DUTY_LEVEL, p.base.travel_limit_mm))
+                Ok(value(&d, TWO_DUTY_LEVEL, p.travel_limit_mm))
             }
         }
     }
