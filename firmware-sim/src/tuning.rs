@@ -6,7 +6,7 @@
 //! test: with the same seed, the same inputs and the same `f32` arithmetic the two
 //! runs ask the same points and find the same best, bit for bit.
 
-use hemopt_core::dts::{Dts, DtsConfig, Next, Termination};
+use hemopt_core::dts::{Dts, DtsConfig, Next, Tally, Termination};
 use hemopt_core::hem::{N_DESIGN, RATIO_MAX, RATIO_MIN};
 use hemopt_core::{ParamError, Real};
 
@@ -55,16 +55,11 @@ where
         Ok(dts) => dts,
         Err(e) => return Err(*e),
     };
-    let mut failures = 0;
+    // The core's count of evaluations and failures, as every driver keeps it.
+    let mut tally = Tally::<()>::new();
     let termination = loop {
         match dts.next_batch() {
-            Next::Batch(batch) => batch.evaluate(|x| match f(x) {
-                Some(v) => v,
-                None => {
-                    failures += 1;
-                    R::MAX
-                }
-            }),
+            Next::Batch(batch) => batch.evaluate(|x| tally.record(f(x).ok_or(()))),
             Next::Done(t) => break t,
         }
     };
@@ -73,7 +68,7 @@ where
         ratios: best.map(|p| p.x).unwrap_or([R::ONE; N_DESIGN]),
         objective: best.map(|p| p.f).unwrap_or(R::MAX),
         evaluations: dts.evaluations(),
-        failures,
+        failures: tally.failures(),
         termination,
     })
 }

@@ -7,8 +7,8 @@
 //!   change that) instead.
 
 use criterion::{black_box, Criterion};
-use hemopt::dts_driver::{minimize, DriverOptions};
 use hemopt::dtsbench;
+use hemopt::search::{search, Problem, SearchOptions};
 use hemopt_core::dts::{Dts, DtsConfig, Next};
 use hemopt_core::testfns;
 
@@ -29,32 +29,28 @@ fn whole_runs(c: &mut Criterion) {
             })
         });
         c.bench_function("dts_host_driver_branin", |b| {
-            let mut options = DriverOptions::for_dimension(2);
+            let g = |x: &[f64]| Ok(f(x));
+            let problem = Problem {
+                lower: vec![-5.0, 0.0],
+                upper: vec![10.0, 15.0],
+                objective: &g,
+            };
+            let mut options = SearchOptions::new(DtsConfig::<f64>::for_dimension(2).budget, 1);
             options.parallel = false;
-            b.iter(|| {
-                black_box(minimize(
-                    |x: &[f64; 2]| f(x),
-                    [-5.0, 0.0],
-                    [10.0, 15.0],
-                    &options,
-                    1,
-                ))
-            })
+            b.iter(|| black_box(search(&problem, &options, &mut |_, _, _| {}).map(|o| o.best)))
         });
     }
     if let Some(t) = testfns::by_name("hartmann6") {
         c.bench_function("dts_host_driver_hartmann6", |b| {
-            let mut options = DriverOptions::for_dimension(6);
+            let g = |x: &[f64]| Ok(t.value(x));
+            let problem = Problem {
+                lower: vec![0.0; 6],
+                upper: vec![1.0; 6],
+                objective: &g,
+            };
+            let mut options = SearchOptions::new(DtsConfig::<f64>::for_dimension(6).budget, 1);
             options.parallel = false;
-            b.iter(|| {
-                black_box(minimize(
-                    |x: &[f64; 6]| t.value(x),
-                    [0.0; 6],
-                    [1.0; 6],
-                    &options,
-                    1,
-                ))
-            })
+            b.iter(|| black_box(search(&problem, &options, &mut |_, _, _| {}).map(|o| o.best)))
         });
     }
 }

@@ -10,7 +10,7 @@
 
 use hemopt::config::Config;
 use hemopt::models::ModelKind;
-use hemopt::study::duty::measure_in;
+use hemopt::plan::{ObjectiveKind, Plan};
 
 fn main() {
     let cfg = Config::default();
@@ -22,9 +22,17 @@ fn main() {
     ];
     println!("| change | model | run-up J/J0 | idle ratio | road ratio |");
     println!("|---|---|---|---|---|");
+    // Each model's plan (its duties and the baseline's references), once.
+    let plans: Vec<Plan> = [ModelKind::Full, ModelKind::Powertrain, ModelKind::Single]
+        .iter()
+        .map(|&kind| Plan::new(&cfg, kind, ObjectiveKind::TwoDuty).unwrap())
+        .collect();
     for (name, x) in changes {
-        for kind in [ModelKind::Full, ModelKind::Powertrain, ModelKind::Single] {
-            let d = measure_in(&cfg, kind, &x).unwrap();
+        for plan in &plans {
+            let kind = plan.kind();
+            let d = plan
+                .duty_design(&plan.space().point("design", &x).unwrap())
+                .unwrap();
             println!(
                 "| {name} | No. {} | {:.3} | {:.3} | {:.3} |",
                 kind.number(),

@@ -14,7 +14,7 @@
 use std::time::Instant;
 
 use hemopt::config::{Config, Method};
-use hemopt::models::{self, Evaluation, ModelKind};
+use hemopt::models::{self, Measures, ModelKind};
 use hemopt_core::hem::DesignRatios;
 
 /// CPU time of this thread (s), from the scheduler's own account; wall time where
@@ -27,7 +27,7 @@ fn cpu_seconds(start: Instant) -> f64 {
         .unwrap_or_else(|| start.elapsed().as_secs_f64())
 }
 
-fn eval(cfg: &Config, kind: ModelKind) -> (Evaluation, f64) {
+fn eval(cfg: &Config, kind: ModelKind) -> (Measures, f64) {
     let start = Instant::now();
     let c0 = cpu_seconds(start);
     let e = models::evaluate(cfg, kind, &DesignRatios::baseline()).unwrap();

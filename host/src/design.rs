@@ -38,6 +38,10 @@ pub struct DesignVariable {
     pub value: Option<f64>,
     /// SI unit of `value`.
     pub unit: &'static str,
+    /// What the ratio scales where it has no single value (K_r and C_r in
+    /// models No. 1 and 2: each mount's rubber stiffness or damping).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub scales: Option<&'static str>,
     /// Smallest ratio allowed.
     pub lower: f64,
     /// Largest ratio allowed.
@@ -62,9 +66,12 @@ pub fn describe(
             // In models No. 1 and 2 the K_r and C_r ratios scale each mount's
             // rubber per direction: no single value.
             let per_mount = VEHICLE_RUBBER_KEYS.contains(&spec.name) && kind != ModelKind::Single;
-            let at_bound = if ratio <= v.lower * (1.0 + ON_BOUND) {
+            // On a bound: within its tolerance of it, inside the box (a ratio
+            // outside the box sits on no bound).
+            let near = |b: f64| (ratio - b).abs() <= ON_BOUND * b.abs();
+            let at_bound = if near(v.lower) {
                 Some(Bound::Lower)
-            } else if ratio >= v.upper * (1.0 - ON_BOUND) {
+            } else if near(v.upper) {
                 Some(Bound::Upper)
             } else {
                 None
@@ -77,6 +84,9 @@ pub fn describe(
                     .then(|| cfg.hem.get(spec.name).map(|x| x * ratio))
                     .flatten(),
                 unit: spec.unit,
+                scales: per_mount
+                    .then(|| crate::vehicle::config::rubber_meaning(spec.name))
+                    .flatten(),
                 lower: v.lower,
                 upper: v.upper,
                 at_bound,

@@ -42,12 +42,12 @@
 //!
 //! Each module imports only modules above it in this list (and the core).
 
+pub mod assess;
 pub mod cli;
 pub mod config;
 pub mod constrained;
 pub mod cpu_time;
 pub mod design;
-pub mod dts_driver;
 pub mod dtsbench;
 pub mod dynstiff;
 pub mod engine;
@@ -57,10 +57,14 @@ pub mod models;
 pub mod modes;
 pub mod output;
 pub mod pareto;
+pub mod plan;
 pub mod plot;
 pub mod progress;
 pub mod report;
 pub mod reproduce;
 pub mod road;
+pub mod scenario;
+pub mod search;
 pub mod study;
 pub mod vehicle;
+pub mod work;

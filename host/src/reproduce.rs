@@ -12,7 +12,8 @@ use serde::Serialize;
 use crate::config::{Config, DesignSpace};
 use crate::cpu_time::CpuClock;
 use crate::error::{design_context, HemoptError};
-use crate::models::ModelKind;
+use crate::models::{ModelKind, MODELS};
+use crate::plan::{ObjectiveKind, Plan};
 use crate::progress::{Bar, Progress};
 use crate::study::stages::{stopped, Stages};
 use crate::study::{self, DesignResult, Influence, StudyCurve, StudySettings};
@@ -229,22 +230,21 @@ struct ModelOutcome {
 }
 
 /// Model `kind`'s part of the reproduction, on the calling thread, its
-/// evaluations through `stages`; `bars` are its optimization's and Fig. 4's.
+/// evaluations through `stages`; `bars` are its optimization's and Fig. 4's;
+/// `full` is model No. 1's plan, where every design is put.
 fn model_part(
-    cfg: &Config,
-    space: &DesignSpace,
+    full: &Plan,
     kind: ModelKind,
     opts: &ReproduceOptions,
     bars: (&Bar, &Bar),
     stages: &Stages,
 ) -> Result<ModelOutcome, HemoptError> {
+    let (cfg, space) = (full.cfg(), full.space());
     let (bar, fig4_bar) = bars;
     let (seed, progress) = (opts.seed, &opts.progress);
     let m = kind.number();
-    let report = study::optimize_through(cfg, kind, cfg.reproduce.budget, seed, bar, &|e| {
-        stages.run(OPTIMIZATIONS, e)
-    })
-    .map_err(|e| {
+    let through = |e: &crate::plan::Evaluation<'_>| stages.run(OPTIMIZATIONS, e);
+    let in_context = |e: HemoptError| {
         e.in_run(
             format!(
                 "optimizing model No. {m} (baseline design {})",
@@ -253,11 +253,21 @@ fn model_part(
             run_up_at(cfg),
             hint(cfg),
         )
-    })?;
+    };
+    let own;
+    let plan = if kind == full.kind() {
+        full
+    } else {
+        own = Plan::new_through(cfg, kind, ObjectiveKind::Paper, None, &through)
+            .map_err(in_context)?;
+        &own
+    };
+    let report =
+        study::optimize(plan, cfg.reproduce.budget, seed, bar, &through).map_err(in_context)?;
     crate::error::check_baseline(report.model, report.baseline_objective)?;
     let designs = designs_of(&report, cfg.reproduce.local_points);
     // Model No. 1's designs are in model No. 1 already.
-    let reference = if m == 1 {
+    let reference = if kind == full.kind() {
         designs.iter().map(|(_, _, d)| d.objective).collect()
     } else {
         let bar = progress.count(
@@ -268,15 +278,7 @@ fn model_part(
         designs
             .par_iter()
             .map(|(_, _, d)| {
-                let r = stages.run(TRANSFER, &|| {
-                    study::reference_objective(
-                        cfg,
-                        study::ObjectiveKind::Paper,
-                        space,
-                        m,
-                        &d.ratios,
-                    )
-                });
+                let r = stages.run(TRANSFER, &|| study::transferred_value(full, m, &d.ratios));
                 bar.inc();
                 r
             })
@@ -343,7 +345,7 @@ pub fn reproduce(cfg: &Config, opts: &ReproduceOptions) -> Result<Reproduction, 
              No. 1, the parameter study (Fig. 3) and Fig. 4, side by side"
         ),
     );
-    let kinds = [ModelKind::Full, ModelKind::Powertrain, ModelKind::Single];
+    let kinds = MODELS;
     // One line each, in model order, made before any of them starts.
     let bars: Vec<Bar> = kinds
         .iter()
@@ -356,6 +358,10 @@ pub fn reproduce(cfg: &Config, opts: &ReproduceOptions) -> Result<Reproduction, 
     let mut settings = study_settings(&cfg);
     settings.progress = opts.progress.clone();
     let original = space.baseline().ratios();
+    // Model No. 1's plan (its baseline), where every model's designs are put.
+    let full = Plan::new_through(&cfg, ModelKind::Full, ObjectiveKind::Paper, None, &|e| {
+        stages.run(OPTIMIZATIONS, e)
+    })?;
     let (parts, study_part) = std::thread::scope(|s| {
         // Model No. 1's thread is started first: its evaluations are the first in
         // the pool.
@@ -363,9 +369,9 @@ pub fn reproduce(cfg: &Config, opts: &ReproduceOptions) -> Result<Reproduction, 
             .iter()
             .zip(&bars)
             .map(|(&k, bar)| {
-                let (cfg, space, stages, fig4_bar) = (&cfg, &space, &stages, &fig4_bar);
+                let (full, stages, fig4_bar) = (&full, &stages, &fig4_bar);
                 s.spawn(move || {
-                    let r = model_part(cfg, space, k, opts, (bar, fig4_bar), stages);
+                    let r = model_part(full, k, opts, (bar, fig4_bar), stages);
                     stages.keep(r)
                 })
             })

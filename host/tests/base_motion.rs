@@ -10,9 +10,10 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use hemopt::config::Config;
-use hemopt::models::duty::{evaluate_duty, Duty, DutyPlan};
-use hemopt::models::reduced::{evaluate_reduced_duty, record_body_motion};
+use hemopt::models::base::record;
+use hemopt::models::measure;
 use hemopt::models::ModelKind;
+use hemopt::scenario::{Duty, Scenario};
 
 fn road_config(rtol: f64) -> Config {
     let mut cfg = Config::default();
@@ -27,12 +28,12 @@ fn road_config(rtol: f64) -> Config {
 
 fn largest_relative_gap(rtol: f64) -> (f64, Vec<f64>, Vec<f64>) {
     let cfg = road_config(rtol);
-    let plan = DutyPlan::new(&cfg, Duty::Road).unwrap();
-    let base = record_body_motion(&cfg, &plan).unwrap();
+    let road = Scenario::new(&cfg, Duty::Road).unwrap();
+    let base = std::sync::Arc::new(record(&cfg, &road).unwrap());
     let design = cfg.design_space().unwrap().baseline();
-    let full = evaluate_duty(&cfg, &plan, &design).unwrap().measures;
-    let reduced =
-        evaluate_reduced_duty(&cfg, ModelKind::Powertrain, &plan, Some(&base), &design).unwrap();
+    let full = measure(&cfg, ModelKind::Full, &design, &road).unwrap();
+    let on_body = road.with_base(base);
+    let reduced = measure(&cfg, ModelKind::Powertrain, &design, &on_body).unwrap();
     let a: Vec<f64> = full.mounts.iter().map(|m| m.rms_mm).collect();
     let b: Vec<f64> = reduced.mounts.iter().map(|m| m.rms_mm).collect();
     let gap = a
@@ -64,8 +65,8 @@ fn model_two_s_time_derivative_carries_the_body_s_jerk() {
     use hemopt_core::excitation::SpeedProfile;
     use hemopt_core::ode::System;
     let cfg = road_config(1e-4);
-    let plan = DutyPlan::new(&cfg, Duty::Road).unwrap();
-    let base = record_body_motion(&cfg, &plan).unwrap();
+    let road = Scenario::new(&cfg, Duty::Road).unwrap();
+    let base = record(&cfg, &road).unwrap();
     let design = cfg.design_space().unwrap().baseline();
     let m = PowertrainModel::new(
         &cfg.vehicle.powertrain,

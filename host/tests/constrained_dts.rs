@@ -4,7 +4,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // tests fail loudly
 
 use hemopt::constrained::{decode, feasibility_first, violation, Decoded};
-use hemopt::dts_driver::{minimize, DriverOptions};
+use hemopt::search::{search, Problem, SearchOptions};
 
 struct Outcome {
     successes: usize,
@@ -21,20 +21,29 @@ fn run<const N: usize>(
     budget: u64,
     runs: u64,
 ) -> Outcome {
-    let mut opts = DriverOptions::for_dimension(N);
-    opts.config.budget = budget;
+    let mut opts = SearchOptions::new(budget, 0);
     opts.parallel = false;
     let mut out = Outcome {
         successes: 0,
         evaluations: Vec::new(),
     };
     for seed in 1..=runs {
-        let value = |x: &[f64; N]| feasibility_first(f(x), violation(&g(x)));
-        let r = minimize(value, lower, upper, &opts, seed).unwrap();
+        let value = |x: &[f64]| {
+            let x: [f64; N] = x.try_into().unwrap();
+            Ok(feasibility_first(f(&x), violation(&g(&x))))
+        };
+        let problem = Problem {
+            lower: lower.to_vec(),
+            upper: upper.to_vec(),
+            objective: &value,
+        };
+        opts.seed = seed;
+        let r = search(&problem, &opts, &mut |_, _, _| {}).unwrap();
         let Decoded::Feasible(best) = decode(r.best.f) else {
             continue;
         };
-        assert!(violation(&g(&r.best.x)) == 0.0);
+        let x: [f64; N] = r.best.x.as_slice().try_into().unwrap();
+        assert!(violation(&g(&x)) == 0.0);
         if (best - f_star).abs() <= 1e-3 * f_star.abs().max(1.0) {
             out.successes += 1;
         }

@@ -11,9 +11,9 @@
 use std::process::Command;
 
 use hemopt::config::{Config, Method};
-use hemopt::dts_driver::{minimize_fallible_observed, DriverOptions};
 use hemopt::error::HemoptError;
 use hemopt::models::{self, ModelKind};
+use hemopt::search::{search, Problem, SearchOptions};
 use hemopt_core::hem::{DesignRatios, N_DESIGN, RATIO_MAX, RATIO_MIN};
 use hemopt_core::single::SINGLE_STATE_NAMES;
 use hemopt_core::OdeError;
@@ -148,8 +148,8 @@ fn the_optimizer_takes_a_failed_evaluation_as_worst_and_goes_on() {
     let good = short(Config::default());
     let bad = short(divergent());
     let failed = std::sync::atomic::AtomicU64::new(0);
-    let f = |x: &[f64; N_DESIGN]| -> Result<f64, HemoptError> {
-        let d = DesignRatios::new(*x)?;
+    let f = |x: &[f64]| -> Result<f64, HemoptError> {
+        let d = DesignRatios::new(x.try_into().unwrap())?;
         let cfg = if x[0] < 0.7 { &bad } else { &good };
         let r = models::evaluate(cfg, ModelKind::Single, &d);
         if r.is_err() {
@@ -157,23 +157,24 @@ fn the_optimizer_takes_a_failed_evaluation_as_worst_and_goes_on() {
         }
         Ok(r?.objective)
     };
-    let mut opts = DriverOptions::for_dimension(N_DESIGN);
-    opts.config.budget = 40;
     // A point asked again is told its kept value without a new simulation, so
     // DTS may see a failure more often than the model failed.
     let mut told_failed = 0;
-    let out = minimize_fallible_observed(
-        f,
-        [RATIO_MIN; N_DESIGN],
-        [RATIO_MAX; N_DESIGN],
-        &opts,
-        3,
-        |_, _, j| told_failed += u64::from(!j.is_finite()),
-    )
+    let problem = Problem {
+        lower: vec![RATIO_MIN; N_DESIGN],
+        upper: vec![RATIO_MAX; N_DESIGN],
+        objective: &f,
+    };
+    let out = search(&problem, &SearchOptions::new(40, 3), &mut |_, _, j| {
+        told_failed += u64::from(!j.is_finite())
+    })
     .unwrap();
     let failed = failed.into_inner();
     assert!(failed > 0, "no evaluation failed: the test proves nothing");
-    assert_eq!(out.non_finite, told_failed);
+    assert_eq!(out.failed, told_failed);
+    // The first failure is kept, in the user's terms.
+    let (_, first) = out.first_failure.as_ref().unwrap();
+    assert!(first.to_string().contains("non-finite"), "{first}");
     assert!(failed <= told_failed, "{failed} failed, {told_failed} told");
     assert_eq!(out.evaluations, 40, "the search stopped early");
     assert!(out.best.f.is_finite() && out.best.f > 0.0);

@@ -3,33 +3,63 @@
 
 #![allow(clippy::unwrap_used)]
 
-use hemopt::dts_driver::{minimize, minimize_fallible, minimize_observed, DriverOptions};
 use hemopt::dtsbench::{self, BenchError, Method};
-use hemopt_core::dts::Termination;
+use hemopt::error::HemoptError;
+use hemopt::search::{search, Outcome, Problem, SearchOptions};
+use hemopt_core::dts::{DtsConfig, Termination};
 use hemopt_core::testfns;
 
-fn shekel_run(
-    threads: usize,
+/// DTS over `[lower, upper]` on `f` with the core defaults and `budget` (none:
+/// the default budget), observed.
+fn run(
+    f: &(dyn Fn(&[f64]) -> Result<f64, HemoptError> + Sync),
+    lower: Vec<f64>,
+    upper: Vec<f64>,
+    budget: Option<u64>,
     seed: u64,
-) -> (Vec<([f64; 4], f64)>, hemopt::dts_driver::DtsOutcome<4>) {
+    parallel: bool,
+    observer: &mut dyn FnMut(u64, &[f64], f64),
+) -> Outcome {
+    let n = lower.len();
+    let mut o = SearchOptions::new(
+        budget.unwrap_or(DtsConfig::<f64>::for_dimension(n).budget),
+        seed,
+    );
+    o.parallel = parallel;
+    let problem = Problem {
+        lower,
+        upper,
+        objective: f,
+    };
+    search(&problem, &o, observer).unwrap()
+}
+
+/// What two runs must agree on.
+fn key(o: &Outcome) -> String {
+    format!(
+        "{:?} {:?} {} {:?} {}",
+        o.best, o.local_optima, o.evaluations, o.termination, o.failed
+    )
+}
+
+fn shekel_run(threads: usize, seed: u64) -> (Vec<(Vec<f64>, f64)>, Outcome) {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .unwrap();
     let t = testfns::by_name("shekel10").unwrap();
-    let options = DriverOptions::for_dimension(4);
-    assert!(options.parallel);
     pool.install(|| {
         let mut trace = Vec::new();
-        let out = minimize_observed(
-            |x: &[f64; 4]| t.value(x),
-            [0.0; 4],
-            [10.0; 4],
-            &options,
+        let f = |x: &[f64]| Ok(t.value(x));
+        let out = run(
+            &f,
+            vec![0.0; 4],
+            vec![10.0; 4],
+            None,
             seed,
-            |_, x, v| trace.push((*x, v)),
-        )
-        .unwrap();
+            true,
+            &mut |_, x, v| trace.push((x.to_vec(), v)),
+        );
         (trace, out)
     })
 }
@@ -46,7 +76,7 @@ fn runs_are_bit_identical_for_one_and_two_threads() {
             }
             assert_eq!(v1.to_bits(), v2.to_bits());
         }
-        assert_eq!(o1, o2);
+        assert_eq!(key(&o1), key(&o2));
         assert_eq!(o1.evaluations, t1.len() as u64);
     }
 }
@@ -54,60 +84,87 @@ fn runs_are_bit_identical_for_one_and_two_threads() {
 #[test]
 fn parallel_and_serial_evaluation_agree() {
     let t = testfns::by_name("hartmann6").unwrap();
-    let mut options = DriverOptions::for_dimension(6);
-    let par = minimize(|x: &[f64; 6]| t.value(x), [0.0; 6], [1.0; 6], &options, 8).unwrap();
-    options.parallel = false;
-    let ser = minimize(|x: &[f64; 6]| t.value(x), [0.0; 6], [1.0; 6], &options, 8).unwrap();
-    assert_eq!(par, ser);
+    let f = |x: &[f64]| Ok(t.value(x));
+    let par = run(
+        &f,
+        vec![0.0; 6],
+        vec![1.0; 6],
+        None,
+        8,
+        true,
+        &mut |_, _, _| {},
+    );
+    let ser = run(
+        &f,
+        vec![0.0; 6],
+        vec![1.0; 6],
+        None,
+        8,
+        false,
+        &mut |_, _, _| {},
+    );
+    assert_eq!(key(&par), key(&ser));
 }
 
 #[test]
 fn non_finite_values_and_errors_count_as_worst() {
     let t = testfns::by_name("goldstein-price").unwrap();
-    let options = DriverOptions::for_dimension(2);
-    let out = minimize(
-        |x: &[f64; 2]| if x[1] > 0.5 { f64::NAN } else { t.value(x) },
-        [-2.0; 2],
-        [2.0; 2],
-        &options,
+    let f = |x: &[f64]| Ok(if x[1] > 0.5 { f64::NAN } else { t.value(x) });
+    let out = run(
+        &f,
+        vec![-2.0; 2],
+        vec![2.0; 2],
+        None,
         1,
-    )
-    .unwrap();
-    assert!(out.non_finite > 0);
+        true,
+        &mut |_, _, _| {},
+    );
+    assert!(out.failed > 0);
+    assert!(out.first_failure.is_none(), "a NaN is no error");
     assert!(out.best.f.is_finite() && out.best.x[1] <= 0.5);
     assert!(t.is_success(out.best.f), "{:?}", out.best);
-    let out = minimize_fallible(
-        |x: &[f64; 2]| {
-            if x[0] < -1.0 {
-                Err("solver diverged")
-            } else {
-                Ok(t.value(x))
-            }
-        },
-        [-2.0; 2],
-        [2.0; 2],
-        &options,
+    let f = |x: &[f64]| {
+        if x[0] < -1.0 {
+            Err(HemoptError::Input {
+                field: "x".into(),
+                message: "solver diverged".into(),
+            })
+        } else {
+            Ok(t.value(x))
+        }
+    };
+    let out = run(
+        &f,
+        vec![-2.0; 2],
+        vec![2.0; 2],
+        None,
         2,
-    )
-    .unwrap();
-    assert!(out.non_finite > 0 && out.best.f.is_finite() && out.best.x[0] >= -1.0);
+        true,
+        &mut |_, _, _| {},
+    );
+    assert!(out.failed > 0 && out.best.f.is_finite() && out.best.x[0] >= -1.0);
+    // The first failure's message is kept, with its evaluation's number.
+    let (k, e) = out.first_failure.unwrap();
+    assert!(
+        k >= 1 && e.to_string().contains("solver diverged"),
+        "{k}: {e}"
+    );
 }
 
 #[test]
 fn the_budget_caps_the_driver_exactly() {
     let t = testfns::by_name("hartmann3").unwrap();
-    let mut options = DriverOptions::for_dimension(3);
-    options.config.budget = 77;
     let mut count = 0;
-    let out = minimize_observed(
-        |x: &[f64; 3]| t.value(x),
-        [0.0; 3],
-        [1.0; 3],
-        &options,
+    let f = |x: &[f64]| Ok(t.value(x));
+    let out = run(
+        &f,
+        vec![0.0; 3],
+        vec![1.0; 3],
+        Some(77),
         4,
-        |_, _, _| count += 1,
-    )
-    .unwrap();
+        true,
+        &mut |_, _, _| count += 1,
+    );
     assert_eq!(out.evaluations, 77);
     assert_eq!(count, 77);
     assert_eq!(out.termination, Termination::BudgetExhausted);
@@ -116,21 +173,22 @@ fn the_budget_caps_the_driver_exactly() {
 #[test]
 fn local_optima_are_separated_and_start_with_the_global_best() {
     let t = testfns::by_name("shubert").unwrap();
-    let options = DriverOptions::for_dimension(2);
-    let out = minimize(
-        |x: &[f64; 2]| t.value(x),
-        [-10.0; 2],
-        [10.0; 2],
-        &options,
+    let f = |x: &[f64]| Ok(t.value(x));
+    let out = run(
+        &f,
+        vec![-10.0; 2],
+        vec![10.0; 2],
+        None,
         5,
-    )
-    .unwrap();
+        true,
+        &mut |_, _, _| {},
+    );
     assert_eq!(out.local_optima.first(), Some(&out.best));
     assert!(out.local_optima.len() >= 5);
     for (i, a) in out.local_optima.iter().enumerate() {
         for b in &out.local_optima[i + 1..] {
             let d = ((a.x[0] - b.x[0]).powi(2) + (a.x[1] - b.x[1]).powi(2)).sqrt();
-            assert!(d >= options.config.d_min, "{d}");
+            assert!(d >= out.d_min, "{d}");
         }
     }
 }

@@ -11,16 +11,17 @@ use std::sync::Arc;
 
 use hemopt::config::Config;
 use hemopt::engine::{EngineCoefficients, EngineConfig};
-use hemopt::models::duty::{evaluate_duty, Duty, DutyPlan};
-use hemopt::models::{run_objective, AnyIntegrator, X_REF};
+use hemopt::models::{measure, run_samples, AnyIntegrator, ModelKind, X_REF};
 use hemopt::road::iso8608::{psd, psd_integral, N_MAX_CYCLES_PER_M, N_MIN_CYCLES_PER_M};
 use hemopt::road::{Road, RoadClass, RoadConfig, Side, WheelInput, WHEELS};
+use hemopt::scenario::{Duty, Scenario};
 use hemopt::vehicle::config::VehicleConfig;
 use hemopt::vehicle::full::{FullVehicleModel, FULL_STATES, FULL_STATE_NAMES};
 use hemopt::vehicle::VehicleSolve;
 use hemopt_core::excitation::SpeedProfile;
 use hemopt_core::hem::{DesignRatios, HemParams, HemRaw};
 use hemopt_core::objective::Window;
+use hemopt_core::objective::{BandLimitedMeanSquare, Model};
 use hemopt_core::ode::System;
 
 const WHEELBASE: f64 = 2.8;
@@ -316,15 +317,20 @@ fn a_zero_road_reproduces_the_still_ground_bit_for_bit() {
             m.atol(X_REF, cfg.integrator.atol_frac),
         )
         .unwrap();
-        run_objective(m, integ, &window, &FULL_STATE_NAMES).unwrap()
+        let mut acc = BandLimitedMeanSquare::new(&window);
+        let stats = run_samples(m, integ, &window, &FULL_STATE_NAMES, |t, y| {
+            acc.push(t, m.output(t, y));
+        })
+        .unwrap();
+        (acc.mean_square(), stats)
     };
     let still = vehicle(EngineConfig::default().coefficients());
     let on_zero = vehicle(EngineConfig::default().coefficients())
         .with_road(Arc::new(Ground(|_| (0.0, 0.0))))
         .unwrap();
     let (a, b) = (eval(&still), eval(&on_zero));
-    assert_eq!(a.objective.to_bits(), b.objective.to_bits());
-    assert_eq!(a.stats.steps, b.stats.steps);
+    assert_eq!(a.0.to_bits(), b.0.to_bits());
+    assert_eq!(a.1.steps, b.1.steps);
 }
 
 #[test]
@@ -421,17 +427,20 @@ fn the_duties_measure_what_their_inputs_drive() {
         },
         ..cfg.clone()
     };
-    let road_only = evaluate_duty(&quiet, &DutyPlan::new(&quiet, Duty::Road).unwrap(), &d)
+    let duty = |duty| {
+        measure(
+            &quiet,
+            ModelKind::Full,
+            &d,
+            &Scenario::new(&quiet, duty).unwrap(),
+        )
         .unwrap()
-        .measures;
-    assert_eq!(road_only.seat_wk_rms_m_s2, 0.0);
-    let idle = evaluate_duty(&quiet, &DutyPlan::new(&quiet, Duty::Idle).unwrap(), &d)
-        .unwrap()
-        .measures;
-    let both = evaluate_duty(&quiet, &DutyPlan::new(&quiet, Duty::IdleRoad).unwrap(), &d)
-        .unwrap()
-        .measures;
-    assert!(idle.seat_wk_rms_m_s2 > 0.0 && idle.mounts.iter().all(|m| m.rms_mm > 0.0));
+    };
+    let road_only = duty(Duty::Road);
+    assert_eq!(road_only.wk_rms, 0.0);
+    let idle = duty(Duty::Idle);
+    let both = duty(Duty::IdleRoad);
+    assert!(idle.wk_rms > 0.0 && idle.mounts.iter().all(|m| m.rms_mm > 0.0));
     // Idle on a smooth road is idle (the same window).
     assert_eq!(idle, both);
 }

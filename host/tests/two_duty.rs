@@ -10,6 +10,7 @@ mod common;
 use common::{hemopt, stderr};
 
 use hemopt::models::ModelKind;
+use hemopt::plan::Plan;
 use hemopt::study::duty::quick_config;
 use hemopt::study::ObjectiveKind;
 
@@ -18,9 +19,9 @@ fn the_baseline_is_each_model_s_own_reference() {
     let cfg = quick_config(&hemopt::config::Config::default());
     let space = cfg.design_space().unwrap();
     for kind in [ModelKind::Full, ModelKind::Powertrain, ModelKind::Single] {
-        let j = ObjectiveKind::TwoDuty
-            .evaluate(&cfg, kind, &space.baseline())
-            .unwrap();
+        let plan = Plan::new(&cfg, kind, ObjectiveKind::TwoDuty).unwrap();
+        let j = plan.value(&space.baseline()).unwrap();
+        assert_eq!(plan.baseline_value(), 1.0, "model {kind:?}");
         assert!((j - 1.0).abs() < 1e-12, "model {kind:?}: {j}");
         assert!(ObjectiveKind::TwoDuty.meets(j));
         assert_eq!(ObjectiveKind::TwoDuty.improvement_percent(1.0, j), 0.0);
@@ -32,15 +33,14 @@ fn the_run_up_corner_fails_the_low_speed_duties_in_model_one() {
     let cfg = quick_config(&hemopt::config::Config::default());
     let space = cfg.design_space().unwrap();
     let corner = space.point("design", &[0.5, 2.0, 0.5, 2.0, 2.0]).unwrap();
-    let two = ObjectiveKind::TwoDuty
-        .evaluate(&cfg, ModelKind::Full, &corner)
+    let two = Plan::new(&cfg, ModelKind::Full, ObjectiveKind::TwoDuty)
+        .unwrap()
+        .value(&corner)
         .unwrap();
-    let paper = ObjectiveKind::Paper
-        .evaluate(&cfg, ModelKind::Full, &corner)
-        .unwrap();
-    let base = ObjectiveKind::Paper
-        .evaluate(&cfg, ModelKind::Full, &space.baseline())
-        .unwrap();
+    let paper_plan = Plan::new(&cfg, ModelKind::Full, ObjectiveKind::Paper).unwrap();
+    let paper = paper_plan.value(&corner).unwrap();
+    let base = paper_plan.value(&space.baseline()).unwrap();
+    assert_eq!(base, paper_plan.baseline_value());
     assert!(
         paper < 0.5 * base,
         "the corner isolates the run-up: {paper} vs {base}"

@@ -27,6 +27,7 @@ use std::sync::OnceLock;
 
 use hemopt::config::{Config, Method};
 use hemopt::models;
+use hemopt::scenario::Scenario;
 use hemopt_core::excitation::SpeedProfile;
 use hemopt_core::hem::{DesignRatios, HemRaw, HEM_VALUE_NAMES};
 use hemopt_core::objective::Window;
@@ -239,9 +240,10 @@ fn reference(
 ) -> (f64, Vec<f64>) {
     let cfg = reference_config();
     let design = DesignRatios::new(ratios).unwrap();
-    let m = models::single_model(&cfg, &design, profile).unwrap();
+    let scenario = Scenario::driven(&cfg, profile, window.t_end()).unwrap();
+    let m = models::single_model(&cfg, &design, &scenario).unwrap();
     let atol = m.atol(models::X_REF, cfg.integrator.atol_frac);
-    let j = models::run_objective(
+    let j = models::band_limited_objective(
         &m,
         models::AnyIntegrator::<SINGLE_STATES, hemopt_core::single::SingleSolve<f64>>::from_config(
             &cfg, atol,
@@ -250,8 +252,7 @@ fn reference(
         window,
         &SINGLE_STATE_NAMES,
     )
-    .unwrap()
-    .objective;
+    .unwrap();
     let mut series = Vec::new();
     models::run_samples(
         &m,
@@ -270,9 +271,10 @@ fn reference(
 fn reference_objective(ratios: [f64; 5], profile: SpeedProfile<f64>, window: &Window<f64>) -> f64 {
     let cfg = reference_config();
     let design = DesignRatios::new(ratios).unwrap();
-    let m = models::single_model(&cfg, &design, profile).unwrap();
+    let scenario = Scenario::driven(&cfg, profile, window.t_end()).unwrap();
+    let m = models::single_model(&cfg, &design, &scenario).unwrap();
     let atol = m.atol(models::X_REF, cfg.integrator.atol_frac);
-    models::run_objective(
+    models::band_limited_objective(
         &m,
         models::AnyIntegrator::<SINGLE_STATES, hemopt_core::single::SingleSolve<f64>>::from_config(
             &cfg, atol,
@@ -282,7 +284,6 @@ fn reference_objective(ratios: [f64; 5], profile: SpeedProfile<f64>, window: &Wi
         &SINGLE_STATE_NAMES,
     )
     .unwrap()
-    .objective
 }
 
 fn run_up_f64(p: (f64, f64, f64, f64)) -> (SpeedProfile<f64>, Window<f64>) {
@@ -308,7 +309,7 @@ fn firmware_inputs_equal_the_host_inputs() {
         "mass: firmware-sim/src/setup.rs MASS_KG must equal the host's single.mass_kg = {}",
         cfg.single.mass_kg
     );
-    let host = cfg.single_forcing(&models::vertical_engine_force(&cfg));
+    let host = models::build::single_forcing(&cfg, &Scenario::run_up(&cfg).unwrap());
     let host = [host.a1, host.a2, host.a3, host.a4];
     let fw_forcing = fw.reals("input.forcing");
     for (i, (a, b)) in fw_forcing.iter().zip(host.iter()).enumerate() {

@@ -74,7 +74,8 @@ fn host(ratios: [f32; 5], rpm: f32) -> Run {
     let design = DesignRatios::new(ratios.map(f64::from)).unwrap();
     let profile = SpeedProfile::constant(f64::from(rpm)).unwrap();
     let window = Window::new(setup::SAMPLE_RATE_HZ, setup::CUTOFF_HZ, T_START, T_END).unwrap();
-    let m = models::single_model(&cfg, &design, profile).unwrap();
+    let scenario = hemopt::scenario::Scenario::driven(&cfg, profile, T_END).unwrap();
+    let m = models::single_model(&cfg, &design, &scenario).unwrap();
     let atol = m.atol(models::X_REF, cfg.integrator.atol_frac);
     let mut acc = BandLimitedMeanSquare::new(&window);
     let mut series = Vec::new();

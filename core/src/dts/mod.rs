@@ -52,6 +52,8 @@
 //! - `memory.rs`: the bounded memories (tabu list, visited regions, distinct
 //!   optima) and their used sizes;
 //! - `config.rs`: every parameter, its default and its validation;
+//! - `tally.rs`: [`Tally`], the count of evaluations and failures (with the
+//!   first error) that every driver of the machine keeps;
 //! - `tests.rs`: the machine's tests.
 //!
 //! ## Memory
@@ -83,11 +85,13 @@ mod intensify;
 mod memory;
 mod phase;
 mod simplex;
+mod tally;
 
 pub use api::{Ask, MemoryUsage, Stage, TellError, Termination};
 pub use batch::{Batch, Next};
 pub use config::{DtsConfig, FrequencyRule, RestartTest, StartSource};
 pub use memory::Point;
+pub use tally::Tally;
 
 use crate::real::Real;
 use diversify::Diversification;

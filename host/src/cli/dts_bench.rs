@@ -4,9 +4,10 @@ use std::fmt::Write as _;
 
 use clap::Args;
 
-use super::{args, work, Ctx};
+use super::{args, Ctx};
 use crate::error::HemoptError;
 use crate::output::stdout::{emit, emit_json};
+use crate::work;
 
 /// `hemopt dts-bench`.
 #[derive(Debug, Args)]

@@ -8,10 +8,11 @@ use std::path::PathBuf;
 use clap::Args;
 use serde_json::json;
 
-use super::{args, work, Ctx};
+use super::{args, Ctx};
 use crate::error::{bound, num, HemoptError};
 use crate::output::stdout::{emit, emit_json};
 use crate::output::Stage;
+use crate::work;
 
 /// `hemopt dynstiff`.
 #[derive(Debug, Args)]

@@ -7,11 +7,12 @@ use std::path::PathBuf;
 
 use clap::{ArgAction, Args};
 
-use super::{args, work, Ctx};
+use super::{args, Ctx};
 use crate::error::HemoptError;
 use crate::fit::{self, data, FitSettings, RIG_PARAMETERS};
 use crate::output::stdout::{emit, emit_json};
 use crate::output::Stage;
+use crate::work;
 
 /// `hemopt fit`.
 #[derive(Debug, Args)]

@@ -15,22 +15,20 @@
 //! - outputs are checked and locked before the work, staged beside their
 //!   destination and published whole at the end ([`crate::output`]);
 //! - the work of a run is estimated before it starts and refused beyond
-//!   `--work-limit` ([`work`]).
+//!   `--work-limit` ([`limit`], the estimate from `crate::work`).
 
 pub mod args;
 mod config_cmd;
 mod dts_bench;
-mod duty;
-mod duty_reduced;
 mod dynstiff;
 mod fit;
+pub mod limit;
 mod modes;
 mod objective;
 mod optimize;
 mod reproduce;
 mod simulate;
 mod study;
-pub mod work;
 
 use std::path::{Path, PathBuf};
 
@@ -102,7 +100,7 @@ pub struct Ctx {
     /// `--json`.
     pub json: bool,
     /// The work ceiling.
-    pub limit: work::WorkLimit,
+    pub limit: limit::WorkLimit,
 }
 
 impl Ctx {
@@ -112,9 +110,9 @@ impl Ctx {
         crate::progress::Progress::for_run(self.json)
     }
     /// Refuse `w` beyond the ceiling; say it on a terminal when it is long.
-    pub fn admit(&self, w: &work::Work) -> Result<(), HemoptError> {
+    pub fn admit(&self, w: &crate::work::Work) -> Result<(), HemoptError> {
         self.limit.check(w)?;
-        work::start_watchdog(w);
+        limit::start_watchdog(w);
         if crate::progress::wanted(self.json) && w.cpu_seconds > 10.0 {
             crate::output::stdout::note(&format!("estimated work: {}", w.describe()));
         }
@@ -177,7 +175,7 @@ pub fn run(cli: Cli) -> Result<(), HemoptError> {
     let ctx = Ctx {
         cfg: load_config(path)?,
         json: cli.json,
-        limit: work::WorkLimit::from_option(cli.work_limit)?,
+        limit: limit::WorkLimit::from_option(cli.work_limit)?,
     };
     match cli.command {
         Command::Dynstiff(a) => dynstiff::run(&ctx, &a),

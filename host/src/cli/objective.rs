@@ -1,19 +1,12 @@
-//! `hemopt objective`: one objective evaluation, against the baseline design;
-//! with `--duty idle|road|idle+road`, model No. 1's measures under that duty
-//! (`models::duty`).
-
-use std::fmt::Write as _;
+//! `hemopt objective`: one design against the baseline in one model, under the
+//! run-up (the paper's objective) or a low-speed duty (`crate::assess`).
 
 use clap::Args;
-use hemopt_core::objective::improvement_percent;
-use serde_json::json;
 
-use super::{args, work, Ctx};
-use crate::config::DesignPoint;
-use crate::error::{check_baseline, design_context, HemoptError, SpeedAt};
-use crate::models;
-use crate::models::duty::Duty;
+use super::{args, Ctx};
+use crate::error::HemoptError;
 use crate::output::stdout::{emit, emit_json};
+use crate::scenario::Duty;
 
 /// `hemopt objective`.
 #[derive(Debug, Args)]
@@ -26,8 +19,7 @@ pub struct ObjectiveArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub ratios: Option<String>,
     /// The duty: runup (the default, the paper's objective), idle, road or
-    /// idle+road (model No. 1: the seat's W_k-weighted RMS, the mounts'
-    /// relative motion).
+    /// idle+road (the signal's W_k-weighted RMS, the mounts' relative motion).
     #[arg(long, allow_hyphen_values = true)]
     pub duty: Option<String>,
 }
@@ -38,97 +30,21 @@ pub fn run(ctx: &Ctx, a: &ObjectiveArgs) -> Result<(), HemoptError> {
     let kind = args::model(a.model)?;
     crate::design::check_applies(cfg, kind)?;
     let space = cfg.design_space()?;
-    let base = space.baseline();
     let design = match &a.ratios {
         Some(text) => space.parse("--ratios", text)?,
-        None => base.clone(),
+        None => space.baseline(),
     };
     let duty = match a.duty.as_deref() {
         Some(t) => Duty::parse("--duty", t)?,
         None => Duty::RunUp,
     };
-    if duty != Duty::RunUp {
-        return match kind {
-            models::ModelKind::Full => super::duty::objective(ctx, duty, &space, &design),
-            models::ModelKind::Powertrain | models::ModelKind::Single => {
-                super::duty_reduced::objective(ctx, kind, duty, &space, &design)
-            }
-        };
-    }
-    let runs = if design == base { 1.0 } else { 2.0 };
-    ctx.admit(&work::evaluations(cfg, kind, runs))?;
-    let profile = cfg.run_up.profile().ok().map(SpeedAt);
-    // `cached`: the baseline beside another design is computed once per
-    // configuration and kept (`models::baseline`); asked for itself, it is run.
-    let eval = |d: &DesignPoint, cached: bool| {
-        let r = if cached {
-            models::baseline::baseline(cfg, kind)
-        } else {
-            models::evaluate(cfg, kind, d)
-        };
-        r.map_err(|e| {
-            e.in_run(
-                format!(
-                    "model No. {}, {}",
-                    kind.number(),
-                    design_context(&space, &d.ratios())
-                ),
-                profile,
-                crate::reproduce::hint(cfg),
-            )
-        })
-    };
-    let (e0, e) = if design == base {
-        let e = eval(&design, false)?;
-        (e, e)
-    } else {
-        let (r0, r1) = rayon::join(|| eval(&base, true), || eval(&design, false));
-        (r0?, r1?)
-    };
-    check_baseline(kind.number(), e0.objective)?;
-    let imp = improvement_percent(e0.objective, e.objective);
-    let vars = crate::design::describe(cfg, kind, &space, &design.ratios());
-    let statics =
-        crate::modes::statics::check_model(cfg, kind, &design).map_err(HemoptError::Vehicle)?;
-    let unit = kind.objective_unit();
+    let same = design == space.baseline();
+    let w = crate::work::assessment(cfg, kind, duty, same)?;
+    ctx.admit(&w)?;
+    let r = crate::assess::assess(cfg, kind, duty, &design, w.cpu_seconds)?;
     if ctx.json {
-        emit_json(&json!({
-            "model": kind.number(),
-            "ratios": design.ratios(),
-            "design": vars,
-            "objective": e.objective,
-            "objective_unit": unit,
-            "static_check": statics,
-            "baseline_objective": e0.objective,
-            "improvement_percent": imp,
-            "signal": kind.objective_signal(),
-            "peak": e.peak,
-            "steps": e.stats.steps,
-            "rhs_evaluations": e.stats.rhs_evals,
-        }))
+        emit_json(&r)
     } else {
-        let mut s = String::new();
-        let _ = writeln!(
-            s,
-            "model No. {}: {}",
-            kind.number(),
-            kind.objective_signal()
-        );
-        s.push_str(&crate::report::design::text(&vars));
-        if let Some(c) = &statics {
-            s.push_str(&crate::report::design::static_line(c));
-        }
-        let _ = writeln!(
-            s,
-            "objective (band-limited mean square) = {:.6e} {unit}",
-            e.objective
-        );
-        let _ = writeln!(
-            s,
-            "baseline objective                   = {:.6e} {unit}",
-            e0.objective
-        );
-        let _ = writeln!(s, "improvement                          = {imp:.3} %");
-        emit(&s)
+        emit(&crate::report::assessment::text(&r))
     }
 }

@@ -2,15 +2,13 @@
 //! the multi-fidelity strategy (model No. 1 through a cheap model,
 //! `docs/multifidelity.md`).
 
-use std::fmt::Write as _;
-
 use clap::Args;
 
-use super::{args, work, Ctx};
-use crate::error::{check_baseline, design_context, HemoptError, SpeedAt};
+use super::{args, Ctx};
+use crate::error::HemoptError;
 use crate::models::ModelKind;
 use crate::output::stdout::{emit, emit_json};
-use crate::study::fidelity::FidelityReport;
+use crate::study::optimization::{optimization, OptimizeOptions};
 
 /// `hemopt optimize`.
 #[derive(Debug, Args)]
@@ -92,141 +90,19 @@ pub fn run(ctx: &Ctx, a: &OptimizeArgs) -> Result<(), HemoptError> {
         None => cfg.reproduce.budget,
         Some(_) => crate::study::fidelity::default_budget(cfg),
     };
-    let budget = args::count_in("--budget", a.budget.unwrap_or(default_budget), 1, 1_000_000)?;
-    let seed = a.seed.unwrap_or(cfg.reproduce.seed);
-    let space = cfg.design_space()?;
-    let context = |e: HemoptError, what: String| {
-        e.in_run(
-            format!(
-                "{what} (baseline {})",
-                design_context(&space, &space.baseline().ratios())
-            ),
-            cfg.run_up.profile().ok().map(SpeedAt),
-            crate::reproduce::hint(cfg),
-        )
+    let o = OptimizeOptions {
+        kind,
+        objective,
+        via,
+        budget: args::count_in("--budget", a.budget.unwrap_or(default_budget), 1, 1_000_000)?,
+        seed: a.seed.unwrap_or(cfg.reproduce.seed),
     };
-    let (r, fidelity) = match via {
-        None => {
-            ctx.admit(&work::evaluations_of(
-                cfg,
-                kind,
-                objective,
-                budget as f64 + 1.0,
-            ))?;
-            let bar = ctx
-                .progress()
-                .optimization(kind.number(), budget, objective.unit(kind));
-            let r = crate::study::optimize_with(cfg, kind, objective, budget, seed, &bar)
-                .map_err(|e| context(e, format!("optimizing model No. {}", kind.number())))?;
-            drop(bar);
-            (r, None)
-        }
-        Some(v) => {
-            let mut o = crate::study::fidelity::FidelityOptions::new(cfg, v, seed);
-            o.budget = budget;
-            o.objective = objective;
-            ctx.admit(&work::multi_fidelity(cfg, &o))?;
-            let f =
-                crate::study::fidelity::multi_fidelity(cfg, &o, &ctx.progress()).map_err(|e| {
-                    context(
-                        e,
-                        format!("optimizing model No. 1 through model No. {}", v.number()),
-                    )
-                })?;
-            (f.result.clone(), Some(f))
-        }
-    };
-    check_baseline(r.model, r.baseline_objective)?;
-    let unit = objective.unit(kind);
-    let vars = crate::design::describe(cfg, kind, &space, &r.global.ratios);
-    let statics =
-        crate::modes::statics::check_model(cfg, kind, &space.point("design", &r.global.ratios)?)
-            .map_err(HemoptError::Vehicle)?;
+    let w = crate::work::optimization(cfg, &o)?;
+    ctx.admit(&w)?;
+    let r = optimization(cfg, &o, &ctx.progress(), w.cpu_seconds)?;
     if ctx.json {
-        let value = match &fidelity {
-            Some(f) => serde_json::to_value(f),
-            None => serde_json::to_value(&r),
-        };
-        let mut v = value.map_err(|e| HemoptError::Output {
-            path: "standard output".into(),
-            message: e.to_string(),
-        })?;
-        if let Some(o) = v.as_object_mut() {
-            o.insert("objective_unit".into(), unit.into());
-            o.insert("static_check".into(), serde_json::json!(statics));
-            o.insert(
-                "bound_notes".into(),
-                crate::design::bound_notes(&vars).into(),
-            );
-        }
-        if let Some(g) = v.get_mut("global").and_then(|g| g.as_object_mut()) {
-            g.insert("design".into(), serde_json::json!(vars));
-        }
-        emit_json(&v)
+        emit_json(&r)
     } else {
-        let mut s = String::new();
-        if let Some(f) = &fidelity {
-            s.push_str(&fidelity_text(f));
-        }
-        let _ = writeln!(s, "model No. {}: {}", r.model, objective.signal(kind));
-        if !objective.meets(r.global.objective) {
-            let _ = writeln!(
-                s,
-                "no design found meets the {} objective's constraints: keep the baseline",
-                objective.name()
-            );
-        }
-        let _ = writeln!(s, "baseline objective {:.6e} {unit}", r.baseline_objective);
-        let _ = writeln!(
-            s,
-            "global optimum, ratios {}: objective {:.6e} {unit}, improvement {:.2} %",
-            crate::models::format_ratios(&r.global.ratios),
-            r.global.objective,
-            r.global.improvement_percent
-        );
-        s.push_str(&crate::report::design::text(&vars));
-        if let Some(c) = &statics {
-            s.push_str(&crate::report::design::static_line(c));
-        }
-        for (k, l) in r.local_optima.iter().enumerate() {
-            let _ = writeln!(
-                s,
-                "  optimum {}: ratios {}: objective {:.6e} {unit}, improvement {:.2} %",
-                k + 1,
-                crate::models::format_ratios(&l.ratios),
-                l.objective,
-                l.improvement_percent
-            );
-        }
-        let _ = writeln!(
-            s,
-            "{} evaluations, stopped: {}",
-            r.evaluations, r.termination
-        );
-        emit(&s)
+        emit(&crate::report::optimization::text(&r))
     }
-}
-
-/// The stages of a multi-fidelity run, for people.
-fn fidelity_text(f: &FidelityReport) -> String {
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "multi-fidelity through model No. {}: its global optimum improves model No. 1 by {:.2} %, the best of its optima there by {:.2} %; {:.1} s of CPU time in all",
-        f.via,
-        f.transferred.first().map_or(f64::NAN, |g| g.improvement_percent),
-        f.transferred
-            .iter()
-            .map(|t| t.improvement_percent)
-            .fold(f64::NEG_INFINITY, f64::max),
-        f.cpu_s
-    );
-    for c in &f.stages {
-        let _ = writeln!(
-            s,
-            "  {:<31} model No. {}: {:>5} evaluations, {:>8.1} s CPU",
-            c.stage, c.model, c.evaluations, c.cpu_s
-        );
-    }
-    s
 }

@@ -7,10 +7,11 @@ use std::path::PathBuf;
 use clap::Args;
 use serde_json::json;
 
-use super::{args, work, Ctx};
+use super::{args, Ctx};
 use crate::error::HemoptError;
 use crate::output::stdout::{emit, emit_json};
 use crate::output::Stage;
+use crate::work;
 
 /// `hemopt reproduce`.
 #[derive(Debug, Args)]
@@ -45,7 +46,7 @@ pub fn run(ctx: &Ctx, a: &ReproduceArgs) -> Result<(), HemoptError> {
         progress: ctx.progress(),
     };
     let effective = if a.quick { cfg.quick() } else { cfg.clone() };
-    ctx.admit(&work::reproduce(&effective))?;
+    ctx.admit(&work::reproduce(&effective)?)?;
     let command = format!(
         "hemopt reproduce{} --seed {}",
         if a.quick { " --quick" } else { "" },

@@ -10,10 +10,11 @@ use std::path::PathBuf;
 use clap::{Args, Subcommand};
 use serde_json::json;
 
-use super::{args, work, Ctx};
+use super::{args, Ctx};
 use crate::error::HemoptError;
 use crate::output::stdout::{emit, emit_json};
 use crate::output::Stage;
+use crate::work;
 
 /// `hemopt study`.
 #[derive(Debug, Args)]
@@ -107,7 +108,7 @@ fn fidelity(
     };
     let default = if quick { 2 } else { 10 };
     let seeds = args::count_in("--seeds", seeds.unwrap_or(default), 1, 1000)?;
-    ctx.admit(&work::fidelity_study(&cfg, seeds, objective))?;
+    ctx.admit(&work::fidelity_study(&cfg, seeds, objective)?)?;
     let command = format!(
         "hemopt study fidelity{} --seeds {seeds} --objective {}",
         if quick { " --quick" } else { "" },
@@ -169,7 +170,7 @@ fn params(ctx: &Ctx, out: &std::path::Path, quick: bool) -> Result<(), HemoptErr
     } else {
         ctx.cfg.clone()
     };
-    ctx.admit(&work::parameter_study(&cfg))?;
+    ctx.admit(&work::parameter_study(&cfg)?)?;
     let command = format!("hemopt study params{}", if quick { " --quick" } else { "" });
     let mut stage = Stage::folder("--out", out, &command, &crate::report::fig3::names())?;
     let mut settings = crate::reproduce::study_settings(&cfg);
@@ -236,17 +237,9 @@ fn duty(
     if let Some(b) = budget {
         settings.budget = super::args::count_in("--budget", b, 1, 1_000_000)?;
     }
-    // Model No. 1's levels, then models No. 2 and No. 3 on the two problems of
-    // the paper's question (counted as model No. 1's work: an upper bound).
     let searches = settings.levels.len() + 2 * crate::study::duty_models::PROBLEMS.len();
     let runs = (searches as u64 * settings.budget) as f64;
-    ctx.admit(&work::simulations(
-        &cfg,
-        crate::models::ModelKind::Full,
-        runs,
-        work::two_duty_seconds(&cfg),
-        "use --quick, lower --budget, or shorten the run-up, idle and road runs",
-    ))?;
+    ctx.admit(&work::duty_study(&cfg, &settings)?)?;
     let mut command = format!("hemopt study duty --seed {seed}");
     if quick {
         command.push_str(" --quick");
@@ -311,21 +304,13 @@ fn duty(
             if r.model == 1 {
                 continue;
             }
-            let _ = match r.own {
-                None => writeln!(
-                    s,
-                    "model No. {} on the {} problem: no feasible design found in its own model",
-                    r.model, r.problem
-                ),
-                Some(_) => writeln!(
-                    s,
-                    "model No. {} on the {} problem: {:.1} % of model No. 1's run-up improvement in model No. 1 ({})",
-                    r.model,
-                    r.problem,
-                    r.share_of_full_percent,
-                    if r.meets_problem_in_full { "meets it there" } else { "fails it there" }
-                ),
-            };
+            let _ = writeln!(
+                s,
+                "model No. {} on the {} problem {}",
+                r.model,
+                r.problem,
+                crate::report::duty_models::verdict(r)
+            );
         }
         let _ = writeln!(
             s,

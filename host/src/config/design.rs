@@ -15,31 +15,8 @@ use serde::{Deserialize, Serialize};
 use super::HemConfig;
 use crate::error::{bound, HemoptError};
 
-/// The most design variables a search takes (the host DTS's tabu list holds
-/// `2n + 2` entries).
-pub const MAX_VARIABLES: usize = 12;
-
-/// `f::<N>(args…)` for `n` design variables, `N` a constant from 1 to
-/// [`MAX_VARIABLES`] (DTS works on arrays of a fixed length: one search per number
-/// of variables); any other `n` is refused as bad input of `design.variables`.
-macro_rules! with_dimension {
-    ($n:expr, $f:ident $args:tt) => {
-        $crate::config::design::with_dimension!(@arms $n, $f $args, 1 2 3 4 5 6 7 8 9 10 11 12)
-    };
-    (@arms $n:expr, $f:ident $args:tt, $($k:literal)*) => {
-        match $n {
-            $($k => $f::<$k> $args,)*
-            n => Err($crate::error::HemoptError::Input {
-                field: "design.variables".into(),
-                message: format!(
-                    "{n} variables: allowed 1 to {}",
-                    $crate::config::design::MAX_VARIABLES
-                ),
-            }),
-        }
-    };
-}
-pub(crate) use with_dimension;
+/// The most design variables a search takes (`crate::search`).
+pub const MAX_VARIABLES: usize = crate::search::MAX_VARIABLES;
 
 /// The widest ratio bounds allowed: `(0, MAX_RATIO]`.
 pub const MAX_RATIO: f64 = 100.0;
@@ -51,6 +28,7 @@ pub struct DesignConfig {
     /// `[hem]` keys of the design variables, in the order of every ratio array.
     pub variables: Vec<String>,
     /// Bounds `[lower, upper]` on the ratio of a variable (default `[0.5, 2]`).
+    #[serde(deserialize_with = "super::exact::map_of_arrays")]
     pub bounds: BTreeMap<String, [f64; 2]>,
 }
 
@@ -280,6 +258,15 @@ impl DesignSpace {
             std::array::from_fn(|i| at(i, false)),
             std::array::from_fn(|i| at(i, true)),
         )
+    }
+    /// Whether `ratios` (in order) lie in the box.
+    pub fn contains(&self, ratios: &[f64]) -> bool {
+        ratios.len() == self.vars.len()
+            && self
+                .vars
+                .iter()
+                .zip(ratios)
+                .all(|(v, &r)| r >= v.lower && r <= v.upper)
     }
     /// `K_r,C_1,I_i,R_i,C_b`: the symbols, in order.
     pub fn symbols(&self) -> String {

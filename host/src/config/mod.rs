@@ -5,16 +5,16 @@
 //! refused. [`Config::validate`] checks every field and names the first bad one.
 //!
 //! - `commented`: the configuration as TOML with a comment on every key;
+//! - `exact`: fixed-length arrays read exactly (a longer or shorter TOML array
+//!   refused, never cut);
 //! - [`design`]: the `[design]` table, the design variables and their bounds;
 //! - [`hem`]: the `[hem]` table, read, written, commented and documented through
 //!   the core's one list of the mount's parameters;
 //! - `idle`: the `[idle]` table, the engine's constant speed of the idle duty;
 //! - this file: the other tables and the whole configuration.
 
-use hemopt_core::excitation::{OrderCoeffs, SpeedProfile};
-use hemopt_core::hem::HemParams;
+use hemopt_core::excitation::SpeedProfile;
 use hemopt_core::objective::Window;
-use hemopt_core::single::SingleMount;
 use hemopt_core::ParamError;
 use serde::{Deserialize, Serialize};
 
@@ -22,6 +22,7 @@ use crate::error::HemoptError;
 
 mod commented;
 pub mod design;
+pub(crate) mod exact;
 pub mod hem;
 mod idle;
 
@@ -94,6 +95,28 @@ impl RunUpConfig {
                 },
                 ..e
             })
+    }
+
+    /// The objective's sampling window over the run-up under the sampling of
+    /// `objective`: from the settle time to the run-up's end (the one place it
+    /// is built; `Scenario::run_up` holds it).
+    pub fn window(&self, objective: &ObjectiveConfig) -> Result<Window<f64>, ParamError> {
+        let p = self.profile()?;
+        Window::new(
+            objective.sample_rate_hz,
+            objective.cutoff_hz,
+            self.t_settle_s,
+            p.duration(),
+        )
+        .map_err(|e| ParamError {
+            // The window's ends come from the run-up: name its fields.
+            field: match e.field {
+                "objective.t_end" => "run_up.t_settle_s + run_up.t_ramp_s",
+                "objective.t_start" => "run_up.t_settle_s",
+                f => f,
+            },
+            ..e
+        })
     }
 }
 
@@ -301,7 +324,7 @@ impl Config {
             1.0,
             true,
         )?;
-        self.window()?;
+        self.run_up.window(&self.objective)?;
         ParamError::check("integrator.rtol", self.integrator.rtol, 1e-14, 0.1, false)?;
         ParamError::check(
             "integrator.atol_frac",
@@ -430,48 +453,5 @@ impl Config {
     /// The design variables, validated.
     pub fn design_space(&self) -> Result<DesignSpace, HemoptError> {
         self.design.space()
-    }
-
-    /// The objective's sampling window over the run-up.
-    pub fn window(&self) -> Result<Window<f64>, ParamError> {
-        let p = self.run_up.profile()?;
-        Window::new(
-            self.objective.sample_rate_hz,
-            self.objective.cutoff_hz,
-            self.run_up.t_settle_s,
-            p.duration(),
-        )
-        .map_err(|e| ParamError {
-            // The window's ends come from the run-up: name its fields.
-            field: match e.field {
-                "objective.t_end" => "run_up.t_settle_s + run_up.t_ramp_s",
-                "objective.t_start" => "run_up.t_settle_s",
-                f => f,
-            },
-            ..e
-        })
-    }
-
-    /// The force driving model No. 3 along the compression direction: the given
-    /// fraction of the vertical engine force `vertical`, with the sign flipped (an
-    /// upward engine force unloads the mount).
-    pub fn single_forcing(&self, vertical: &OrderCoeffs<f64>) -> OrderCoeffs<f64> {
-        vertical.scaled(-self.single.force_fraction)
-    }
-
-    /// Model No. 3 with the mount `hem` over `profile`, driven by the fraction of
-    /// the vertical engine force `vertical`.
-    pub fn single_model(
-        &self,
-        hem: HemParams<f64>,
-        profile: SpeedProfile<f64>,
-        vertical: &OrderCoeffs<f64>,
-    ) -> Result<SingleMount<f64>, ParamError> {
-        SingleMount::new(
-            hem,
-            self.single.mass_kg,
-            self.single_forcing(vertical),
-            profile,
-        )
     }
 }

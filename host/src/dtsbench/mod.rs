@@ -32,7 +32,7 @@ use hemopt_core::ParamError;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::dts_driver::{minimize_observed, DriverOptions};
+use crate::search::{search, Problem, SearchOptions, Strategy};
 
 mod baselines;
 use crate::progress::Bar;
@@ -58,6 +58,9 @@ pub enum BenchError {
     /// A parameter was rejected by the optimizer.
     #[error("{0}")]
     Param(ParamError),
+    /// The search refused its problem (the message says why).
+    #[error("{0}")]
+    Search(String),
 }
 
 /// The search method of a benchmark.
@@ -254,64 +257,32 @@ fn dts_runs(
     tweak: Tweak<'_>,
     bar: &Bar,
 ) -> Result<Vec<RunResult>, BenchError> {
-    match tf.dimension {
-        2 => dts_runs_n::<2>(tf, runs, seed, budget, tweak, bar),
-        3 => dts_runs_n::<3>(tf, runs, seed, budget, tweak, bar),
-        4 => dts_runs_n::<4>(tf, runs, seed, budget, tweak, bar),
-        5 => dts_runs_n::<5>(tf, runs, seed, budget, tweak, bar),
-        6 => dts_runs_n::<6>(tf, runs, seed, budget, tweak, bar),
-        10 => dts_runs_n::<10>(tf, runs, seed, budget, tweak, bar),
-        n => Err(BenchError::Param(ParamError {
-            field: "dts.dimension",
-            value: n as f64,
-            min: 2.0,
-            max: 10.0,
-            min_exclusive: false,
-        })),
-    }
-}
-
-fn dts_runs_n<const N: usize>(
-    tf: &TestFunction,
-    runs: usize,
-    seed: u64,
-    budget: Option<u64>,
-    tweak: Tweak<'_>,
-    bar: &Bar,
-) -> Result<Vec<RunResult>, BenchError> {
-    let mut lower = [0.0; N];
-    let mut upper = [0.0; N];
-    for ((l, u), (&tl, &tu)) in lower
-        .iter_mut()
-        .zip(upper.iter_mut())
-        .zip(tf.lower.iter().zip(tf.upper.iter()))
-    {
-        *l = tl;
-        *u = tu;
-    }
-    let mut options = DriverOptions::for_dimension(N);
+    let mut config = DtsConfig::for_dimension(tf.dimension);
+    tweak(&mut config);
+    let mut options = SearchOptions::new(budget.unwrap_or(config.budget), seed);
+    options.strategy = Strategy::Configured(Box::new(config));
     options.parallel = false;
-    if let Some(b) = budget {
-        options.config.budget = b;
-    }
-    tweak(&mut options.config);
+    let f = |x: &[f64]| Ok(tf.value(x));
+    let problem = Problem {
+        lower: tf.lower.to_vec(),
+        upper: tf.upper.to_vec(),
+        objective: &f,
+    };
     (0..runs)
         .into_par_iter()
         .map(|i| {
             let mut first = None;
-            let out = minimize_observed(
-                |x: &[f64; N]| tf.value(x),
-                lower,
-                upper,
-                &options,
-                seed.wrapping_add(i as u64),
-                |k, _, v| {
-                    if first.is_none() && tf.is_success(v) {
-                        first = Some(k);
-                    }
-                },
-            )
-            .map_err(BenchError::Param)?;
+            let mut o = options.clone();
+            o.seed = seed.wrapping_add(i as u64);
+            let out = search(&problem, &o, &mut |k, _, v| {
+                if first.is_none() && tf.is_success(v) {
+                    first = Some(k);
+                }
+            })
+            .map_err(|e| match e {
+                crate::error::HemoptError::Param(p) => BenchError::Param(p),
+                e => BenchError::Search(e.to_string()),
+            })?;
             bar.inc();
             Ok(RunResult {
                 best: out.best.f,

@@ -1,43 +1,47 @@
-//! The model registry: the one place that turns a configuration, a model number
-//! and a design into a runnable model with its integrator — what `objective`,
-//! `simulate`, `optimize`, the studies and `reproduce` all call.
+//! The model registry: the one place that turns a configuration, a model, a
+//! design and a scenario into a running model with its integrator and its
+//! outputs — what every command, search and study calls.
 //!
-//! - [`ModelKind`]: the paper's three models; every dispatch over them is an
-//!   exhaustive `match` in this module;
-//! - [`visit_model`]: build a model and hand it, with the configured integrator
-//!   ([`integrator`]), to a [`ModelVisitor`] (the models' state sizes differ, so
-//!   work on them is written once, generic over the size);
-//! - [`evaluate`]: the objective of a design; [`baseline`]: the baseline's, computed
-//!   once per configuration;
-//! - [`series`]: time series of any model, streamed row by row;
-//! - [`duty`]: model No. 1 under each duty of the mount (run-up, idle, road,
-//!   idle on the road) and its ride-comfort and shake measures;
-//! - [`reduced`]: models No. 2 and No. 3 under the low-speed duties, the road
-//!   reaching them through their base as model No. 1's body moved on it.
+//! - [`ModelKind`]: the paper's three models and their labels; every dispatch
+//!   over them is in this module;
+//! - [`run`]: build the model ([`build`]) and hand it, with the configured
+//!   integrator ([`integrator`]), to a [`Visitor`] (the models' state sizes
+//!   differ, so work on them is written once, generic over the size, against the
+//!   [`Plant`] every model is);
+//! - [`measure`]: one run's measures ([`measures`]: the run-up's objective, the
+//!   duties' `W_k` RMS, the mounts' motion) in one pass; [`stream`]: its time
+//!   series, one [`Sample`] per output sample ([`sample`]);
+//! - [`base`]: model No. 1's body on a road, recorded, the base of models No. 2
+//!   and No. 3 there.
 
-pub mod baseline;
-pub mod duty;
+pub mod base;
+pub mod build;
 pub mod integrator;
-pub mod reduced;
-pub mod series;
+pub mod measures;
+pub mod sample;
 
-use hemopt_core::excitation::{OrderCoeffs, SpeedProfile};
-use hemopt_core::hem::{Design, HemParams};
-use hemopt_core::objective::{band_limited_mean_square, simulate_sampled, Model, Window};
+use hemopt_core::hem::Design;
+use hemopt_core::objective::{simulate_sampled, Model, Window};
 use hemopt_core::ode::{Integrator, Stats};
-use hemopt_core::single::{SingleMount, SingleSolve, SINGLE_STATES, SINGLE_STATE_NAMES};
+use hemopt_core::single::{
+    BaseMotion, SingleMount, SingleSolve, SINGLE_STATES, SINGLE_STATE_NAMES,
+};
 use serde::Serialize;
 
+pub use build::{single_model, vertical_engine_force};
 pub use integrator::AnyIntegrator;
+pub use measures::{shake_mm, Measures, MountMotion};
+pub use sample::Sample;
 
 use crate::config::Config;
 use crate::error::HemoptError;
+use crate::scenario::Scenario;
 use crate::vehicle::full::{FullVehicleModel, FULL_STATES, FULL_STATE_NAMES};
 use crate::vehicle::powertrain::{PowertrainModel, POWERTRAIN_STATES, POWERTRAIN_STATE_NAMES};
-use crate::vehicle::VehicleSolve;
+use crate::vehicle::{VehicleSolve, MOUNTS};
 
 /// The three models of the paper.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
 pub enum ModelKind {
     /// Model No. 1: the 13-DOF full vehicle (objective: driver-seat acceleration).
     Full,
@@ -46,6 +50,9 @@ pub enum ModelKind {
     /// Model No. 3: a mass on one HEM (transmitted force).
     Single,
 }
+
+/// The three models, model No. 1 first.
+pub const MODELS: [ModelKind; 3] = [ModelKind::Full, ModelKind::Powertrain, ModelKind::Single];
 
 impl ModelKind {
     /// From the paper's number 1, 2 or 3.
@@ -84,6 +91,55 @@ impl ModelKind {
             ModelKind::Powertrain | ModelKind::Single => "N^2",
         }
     }
+    /// What a low-speed duty measures, with its unit: the signal's `W_k`
+    /// RMS.
+    pub fn duty_signal(self) -> &'static str {
+        match self {
+            ModelKind::Full => {
+                "driver-seat vertical acceleration, ISO 2631-1 W_k-weighted RMS (m/s^2)"
+            }
+            ModelKind::Powertrain | ModelKind::Single => {
+                "vertical force transmitted to the base, ISO 2631-1 W_k-weighted RMS (N)"
+            }
+        }
+    }
+    /// The unit of the signal (and of its `W_k` RMS).
+    pub fn signal_unit(self) -> &'static str {
+        match self {
+            ModelKind::Full => "m/s^2",
+            ModelKind::Powertrain | ModelKind::Single => "N",
+        }
+    }
+    /// Its mounts' names in the configuration (model No. 3's one stands for
+    /// the vehicle's three).
+    pub fn mount_names(self, cfg: &Config) -> Vec<String> {
+        match self {
+            ModelKind::Single => vec!["model No. 3's mount".to_string()],
+            ModelKind::Powertrain | ModelKind::Full => cfg
+                .vehicle
+                .powertrain
+                .mounts
+                .iter()
+                .map(|m| m.name.clone())
+                .collect(),
+        }
+    }
+    /// Whether it feels a road through its base (model No. 1's body on that
+    /// road) rather than under its own wheels.
+    pub fn feels_road_through_base(self) -> bool {
+        match self {
+            ModelKind::Full => false,
+            ModelKind::Powertrain | ModelKind::Single => true,
+        }
+    }
+    /// Whether its mounts' rubber is each vehicle mount's own (per direction,
+    /// `[[vehicle.powertrain.mounts]]`) rather than `[hem] k_r`, `c_r`.
+    pub fn has_vehicle_mounts(self) -> bool {
+        match self {
+            ModelKind::Single => false,
+            ModelKind::Powertrain | ModelKind::Full => true,
+        }
+    }
 }
 
 /// Design ratios as `--ratios` takes them: `0.5000,1.9708,0.5000,1.4177,0.7770`
@@ -93,45 +149,173 @@ pub fn format_ratios(ratios: &[f64]) -> String {
     v.join(",")
 }
 
-/// An objective value with the work it took.
-#[derive(Debug, Clone, Copy, Serialize)]
-pub struct Evaluation {
-    /// Band-limited mean square of the model's signal.
-    pub objective: f64,
-    /// Largest filtered magnitude of the signal in the window.
-    pub peak: f64,
-    /// Integrator statistics.
-    #[serde(skip)]
-    pub stats: Stats,
+/// The reference stroke for absolute tolerances (m).
+pub const X_REF: f64 = 1e-3;
+
+/// What every model offers the outputs: its signal ([`Model::output`]), its
+/// mounts' motion and one sample of its time series.
+pub trait Plant<const N: usize>: Model<f64, N> + Sync {
+    /// How many mounts it has.
+    fn mounts(&self) -> usize;
+    /// Each mount's axial compression, engine against base (m; the first
+    /// [`mounts`](Plant::mounts) entries).
+    fn compressions(&self, y: &[f64; N]) -> [f64; MOUNTS];
+    /// The sample at `(t, y)` (its `signal_wk` left for the caller's meter).
+    fn sample(&self, t: f64, y: &[f64; N]) -> Sample;
 }
 
-/// Run `model` with `integ`, sampling `window`.
-pub fn run_objective<M: Model<f64, N>, I: Integrator<f64, N, M>, const N: usize>(
+impl<B: BaseMotion<f64> + Sync> Plant<SINGLE_STATES> for SingleMount<f64, B> {
+    fn mounts(&self) -> usize {
+        1
+    }
+    fn compressions(&self, y: &[f64; SINGLE_STATES]) -> [f64; MOUNTS] {
+        [y[0], 0.0, 0.0]
+    }
+    fn sample(&self, t: f64, y: &[f64; SINGLE_STATES]) -> Sample {
+        let f = self.transmitted_force(y);
+        Sample {
+            t_s: t,
+            rpm: self.profile().rpm(t),
+            signal: f,
+            mount_forces_n: [f, 0.0, 0.0],
+            compressions_m: self.compressions(y),
+            // x_e is the compression: the mass moves down as it grows.
+            engine_vertical_m: -y[0],
+            excitation_n: self.force(t),
+            states: *y,
+            ..Sample::default()
+        }
+    }
+}
+
+/// The sample fields every vehicle model has.
+fn vehicle_sample<const N: usize>(
+    m: &crate::vehicle::VehicleModel<N>,
+    t: f64,
+    y: &[f64; N],
+    signal: f64,
+) -> Sample {
+    let f = m.mount_forces(y);
+    Sample {
+        t_s: t,
+        rpm: m.profile().rpm(t),
+        signal,
+        mount_forces_n: f.map(|x| x.vertical_down_n()),
+        compressions_m: m.mount_compressions(y),
+        engine_vertical_m: y[0],
+        ..Sample::default()
+    }
+}
+
+impl Plant<POWERTRAIN_STATES> for PowertrainModel {
+    fn mounts(&self) -> usize {
+        MOUNTS
+    }
+    fn compressions(&self, y: &[f64; POWERTRAIN_STATES]) -> [f64; MOUNTS] {
+        self.mount_compressions(y)
+    }
+    fn sample(&self, t: f64, y: &[f64; POWERTRAIN_STATES]) -> Sample {
+        vehicle_sample(self, t, y, self.ground_vertical_force(y))
+    }
+}
+
+impl Plant<FULL_STATES> for FullVehicleModel {
+    fn mounts(&self) -> usize {
+        MOUNTS
+    }
+    fn compressions(&self, y: &[f64; FULL_STATES]) -> [f64; MOUNTS] {
+        self.mount_compressions(y)
+    }
+    fn sample(&self, t: f64, y: &[f64; FULL_STATES]) -> Sample {
+        let road = self.road_inputs(t).map_or([0.0; 4], |r| r.map(|w| w.0));
+        Sample {
+            body: self.body_position(y),
+            road_m: road,
+            ..vehicle_sample(self, t, y, self.seat_acceleration(y))
+        }
+    }
+}
+
+/// Something to do with a running model whatever its state size.
+pub trait Visitor {
+    /// The result.
+    type Out;
+    /// Work on `model` with its integrator, fresh.
+    fn visit<M: Plant<N>, I: Integrator<f64, N, M>, const N: usize>(
+        self,
+        model: &M,
+        integ: I,
+        names: &'static [&'static str],
+    ) -> Result<Self::Out, HemoptError>;
+}
+
+/// Build model `kind` for `design` under `scenario` and hand it, with the
+/// configured integrator, to `v`. On a road, models No. 2 and No. 3 stand on
+/// model No. 1's body: the scenario's record, or one made here when it has none
+/// (a search records it once, in its plan).
+pub fn run<V: Visitor>(
+    cfg: &Config,
+    kind: ModelKind,
+    design: &dyn Design<f64>,
+    scenario: &Scenario,
+    v: V,
+) -> Result<V::Out, HemoptError> {
+    let frac = cfg.integrator.atol_frac;
+    // Models No. 2 and No. 3 feel the road through their base.
+    let body = match (kind, scenario.road(), scenario.base()) {
+        (ModelKind::Full, _, _) | (_, None, _) => None,
+        (ModelKind::Powertrain | ModelKind::Single, Some(_), Some(b)) => Some(b.clone()),
+        (ModelKind::Powertrain | ModelKind::Single, Some(_), None) => {
+            Some(std::sync::Arc::new(base::record(cfg, scenario)?))
+        }
+    };
+    match kind {
+        ModelKind::Single => {
+            let m = build::single_model(cfg, design, scenario)?;
+            let integ = AnyIntegrator::<SINGLE_STATES, SingleSolve<f64>>::from_config(
+                cfg,
+                m.atol(X_REF, frac),
+            )?;
+            match &body {
+                Some(b) => v.visit(
+                    &m.on_base(build::single_base(b)),
+                    integ,
+                    &SINGLE_STATE_NAMES,
+                ),
+                None => v.visit(&m, integ, &SINGLE_STATE_NAMES),
+            }
+        }
+        ModelKind::Powertrain => {
+            let m = build::powertrain_model(cfg, design, scenario, body.as_deref())?;
+            let integ = AnyIntegrator::<POWERTRAIN_STATES, VehicleSolve>::from_config(
+                cfg,
+                m.atol(X_REF, frac),
+            )?;
+            v.visit(&m, integ, &POWERTRAIN_STATE_NAMES)
+        }
+        ModelKind::Full => {
+            let m = build::full_model(cfg, design, scenario)?;
+            let integ =
+                AnyIntegrator::<FULL_STATES, VehicleSolve>::from_config(cfg, m.atol(X_REF, frac))?;
+            v.visit(&m, integ, &FULL_STATE_NAMES)
+        }
+    }
+}
+
+/// The band-limited mean square of `model`'s signal over `window`, integrated
+/// with `integ` (the paper's objective of a model built by hand).
+pub fn band_limited_objective<M: Model<f64, N>, I: Integrator<f64, N, M>, const N: usize>(
     model: &M,
     mut integ: I,
     window: &Window<f64>,
     names: &'static [&'static str],
-) -> Result<Evaluation, HemoptError> {
-    let acc = band_limited_mean_square(model, &mut integ, window)
-        .map_err(|e| HemoptError::sim(e, names))?;
-    let objective = acc.mean_square();
-    if !objective.is_finite() {
-        return Err(HemoptError::sim(
-            hemopt_core::OdeError::NonFinite {
-                t: window.t_end(),
-                index: 0,
-            },
-            names,
-        ));
-    }
-    Ok(Evaluation {
-        objective,
-        peak: acc.peak(),
-        stats: integ.stats(),
-    })
+) -> Result<f64, HemoptError> {
+    hemopt_core::objective::band_limited_mean_square(model, &mut integ, window)
+        .map(|a| a.mean_square())
+        .map_err(|e| HemoptError::sim(e, names))
 }
 
-/// Integrate `model` with `integ` and hand every sample to `f`.
+/// Integrate `model` with `integ` over `window` and hand every sample to `f`.
 pub fn run_samples<
     M: Model<f64, N>,
     I: Integrator<f64, N, M>,
@@ -148,129 +332,93 @@ pub fn run_samples<
     Ok(integ.stats())
 }
 
-/// The vertical engine force of eq. (11) (paper x axis, upward).
-pub fn vertical_engine_force(cfg: &Config) -> OrderCoeffs<f64> {
-    cfg.engine.coefficients().vertical_force()
-}
-
-/// The reference stroke for absolute tolerances (m).
-pub const X_REF: f64 = 1e-3;
-
-/// Model No. 3 for `design` over `profile`.
-pub fn single_model(
-    cfg: &Config,
-    design: &dyn Design<f64>,
-    profile: SpeedProfile<f64>,
-) -> Result<SingleMount<f64>, HemoptError> {
-    let hem: HemParams<f64> = cfg.hem.params()?.with_design(design)?;
-    Ok(cfg.single_model(hem, profile, &vertical_engine_force(cfg))?)
-}
-
-/// Model No. 2 for `design` over `profile`.
-pub fn powertrain_model(
-    cfg: &Config,
-    design: &dyn Design<f64>,
-    profile: SpeedProfile<f64>,
-) -> Result<PowertrainModel, HemoptError> {
-    PowertrainModel::new(
-        &cfg.vehicle.powertrain,
-        &cfg.hem.params()?,
-        design,
-        cfg.engine.coefficients(),
-        profile,
-    )
-    .map_err(HemoptError::Vehicle)
-}
-
-/// Model No. 1 for `design` over `profile`.
-pub fn full_model(
-    cfg: &Config,
-    design: &dyn Design<f64>,
-    profile: SpeedProfile<f64>,
-) -> Result<FullVehicleModel, HemoptError> {
-    FullVehicleModel::new(
-        &cfg.vehicle,
-        &cfg.hem.params()?,
-        design,
-        cfg.engine.coefficients(),
-        profile,
-    )
-    .map_err(HemoptError::Vehicle)
-}
-
-/// Something to do with a model whatever its state size: the way to be generic
-/// over the three models, whose state arrays have different lengths.
-pub trait ModelVisitor {
-    /// The result.
-    type Out;
-    /// Work on `model` with the integrator the configuration asks for, fresh.
-    fn visit<M: Model<f64, N> + Sync, I: Integrator<f64, N, M>, const N: usize>(
-        self,
-        model: &M,
-        integ: I,
-        names: &'static [&'static str],
-    ) -> Result<Self::Out, HemoptError>;
-}
-
-/// Build model `kind` for `design` over `profile` and hand it, with the configured
-/// integrator, to `v`.
-pub fn visit_model<V: ModelVisitor>(
-    cfg: &Config,
-    kind: ModelKind,
-    design: &dyn Design<f64>,
-    profile: SpeedProfile<f64>,
-    v: V,
-) -> Result<V::Out, HemoptError> {
-    let frac = cfg.integrator.atol_frac;
-    match kind {
-        ModelKind::Single => {
-            let m = single_model(cfg, design, profile)?;
-            let integ = AnyIntegrator::<SINGLE_STATES, SingleSolve<f64>>::from_config(
-                cfg,
-                m.atol(X_REF, frac),
-            )?;
-            v.visit(&m, integ, &SINGLE_STATE_NAMES)
-        }
-        ModelKind::Powertrain => {
-            let m = powertrain_model(cfg, design, profile)?;
-            let integ = AnyIntegrator::<POWERTRAIN_STATES, VehicleSolve>::from_config(
-                cfg,
-                m.atol(X_REF, frac),
-            )?;
-            v.visit(&m, integ, &POWERTRAIN_STATE_NAMES)
-        }
-        ModelKind::Full => {
-            let m = full_model(cfg, design, profile)?;
-            let integ =
-                AnyIntegrator::<FULL_STATES, VehicleSolve>::from_config(cfg, m.atol(X_REF, frac))?;
-            v.visit(&m, integ, &FULL_STATE_NAMES)
-        }
-    }
-}
-
-struct ObjectiveVisitor {
-    window: Window<f64>,
-}
-
-impl ModelVisitor for ObjectiveVisitor {
-    type Out = Evaluation;
-    fn visit<M: Model<f64, N> + Sync, I: Integrator<f64, N, M>, const N: usize>(
-        self,
-        model: &M,
-        integ: I,
-        names: &'static [&'static str],
-    ) -> Result<Evaluation, HemoptError> {
-        run_objective(model, integ, &self.window, names)
-    }
-}
-
-/// The objective of `kind` for `design` on the configured run-up.
+/// The run-up's measures of `design` in model `kind` under `cfg`: the paper's
+/// objective is their `objective` (one evaluation; a search keeps the
+/// scenario in its plan).
 pub fn evaluate(
     cfg: &Config,
     kind: ModelKind,
     design: &dyn Design<f64>,
-) -> Result<Evaluation, HemoptError> {
-    let window = cfg.window()?;
-    let profile = cfg.run_up.profile()?;
-    visit_model(cfg, kind, design, profile, ObjectiveVisitor { window })
+) -> Result<Measures, HemoptError> {
+    measure(cfg, kind, design, &Scenario::run_up(cfg)?)
+}
+
+/// The measures of `design` in model `kind` under `scenario`.
+pub fn measure(
+    cfg: &Config,
+    kind: ModelKind,
+    design: &dyn Design<f64>,
+    scenario: &Scenario,
+) -> Result<Measures, HemoptError> {
+    run(
+        cfg,
+        kind,
+        design,
+        scenario,
+        Stream {
+            scenario,
+            sink: None::<fn(&Sample) -> Result<(), HemoptError>>,
+        },
+    )
+}
+
+/// Run `design` in model `kind` under `scenario`, handing every sample (its
+/// `W_k`-weighted signal in) to `sink`; the first sink error stops the run and
+/// is returned. The measures of the run come back.
+pub fn stream<S: FnMut(&Sample) -> Result<(), HemoptError>>(
+    cfg: &Config,
+    kind: ModelKind,
+    design: &dyn Design<f64>,
+    scenario: &Scenario,
+    sink: S,
+) -> Result<Measures, HemoptError> {
+    run(
+        cfg,
+        kind,
+        design,
+        scenario,
+        Stream {
+            scenario,
+            sink: Some(sink),
+        },
+    )
+}
+
+/// A run's measures, its samples handed to `sink` when there is one.
+struct Stream<'a, S> {
+    scenario: &'a Scenario,
+    sink: Option<S>,
+}
+
+impl<S: FnMut(&Sample) -> Result<(), HemoptError>> Visitor for Stream<'_, S> {
+    type Out = Measures;
+    fn visit<M: Plant<N>, I: Integrator<f64, N, M>, const N: usize>(
+        mut self,
+        model: &M,
+        integ: I,
+        names: &'static [&'static str],
+    ) -> Result<Measures, HemoptError> {
+        let window = self.scenario.window();
+        let engine_on = self.scenario.engine_on();
+        let mut meter = measures::Meter::new(window, model.mounts())?;
+        let mut failed: Option<HemoptError> = None;
+        let stats = run_samples(model, integ, window, names, |t, y| {
+            let signal = model.output(t, y);
+            let wk = meter.push(t, signal, &model.compressions(y));
+            if let (Some(sink), None) = (self.sink.as_mut(), &failed) {
+                let mut s = model.sample(t, y);
+                s.signal_wk = wk;
+                if !engine_on {
+                    s.rpm = 0.0;
+                }
+                if let Err(e) = sink(&s) {
+                    failed = Some(e);
+                }
+            }
+        })?;
+        match failed {
+            Some(e) => Err(e),
+            None => meter.finish(stats, window.t_end(), names),
+        }
+    }
 }

@@ -93,14 +93,15 @@ pub fn damped_modes(
         Linearization::DecouplerFree => DecouplerKind::Free,
     };
     let profile = SpeedProfile::constant(c.run_up.rpm_start)?;
+    let scenario = crate::scenario::Scenario::driven(&c, profile, 1.0)?;
     match kind {
         ModelKind::Powertrain => {
-            let m = models::powertrain_model(&c, design, profile)?;
+            let m = models::build::powertrain_model(&c, design, &scenario, None)?;
             let scale = m.atol(1e-3, 1.0);
             modes_of(&m, &scale)
         }
         ModelKind::Full => {
-            let m = models::full_model(&c, design, profile)?;
+            let m = models::build::full_model(&c, design, &scenario)?;
             let scale = m.atol(1e-3, 1.0);
             modes_of(&m, &scale)
         }

@@ -31,7 +31,7 @@ pub fn emit(text: &str) -> Result<(), HemoptError> {
 }
 
 /// Write `value` as one pretty-printed JSON document and a newline.
-pub fn emit_json(value: &serde_json::Value) -> Result<(), HemoptError> {
+pub fn emit_json<T: serde::Serialize + ?Sized>(value: &T) -> Result<(), HemoptError> {
     let mut text = serde_json::to_string_pretty(value).map_err(|e| HemoptError::Output {
         path: "standard output".into(),
         message: e.to_string(),

@@ -3,21 +3,20 @@
 
 use std::fmt::Write as _;
 
-use crate::design::{bound_notes, DesignVariable};
+use crate::design::DesignVariable;
 
-/// `K_r = 0.5 × baseline (each mount's rubber)`, one line per variable, then
-/// the bound notes.
+/// `C_1  ratio 1.4502   2.9875e-11 m⁵/N`, one line per variable: its value in
+/// the model, or what it scales there (K_r and C_r in models No. 1 and 2).
+/// The notes of the bounds a search ran into are the search's to print.
 pub fn text(vars: &[DesignVariable]) -> String {
     let mut s = String::from("design (ratio to the baseline, value in this model):\n");
     for v in vars {
-        let value = match v.value {
-            Some(x) => format!("{x:.4e} {}", v.unit),
-            None => "scales each mount's rubber stiffness".into(),
+        let value = match (v.value, v.scales) {
+            (Some(x), _) => format!("{x:.4e} {}", v.unit),
+            (None, Some(what)) => format!("scales {what}"),
+            (None, None) => String::new(),
         };
         let _ = writeln!(s, "  {:<4} ratio {:<8.4} {value}", v.symbol, v.ratio);
-    }
-    for note in bound_notes(vars) {
-        let _ = writeln!(s, "  note: {note}");
     }
     s
 }
@@ -61,6 +60,29 @@ mod tests {
         ));
         assert_eq!(t.lines().filter(|l| l.contains("ratio")).count(), 6, "{t}");
         assert!(t.contains("C_1  ratio 1.0000   2.0600e-11 m⁵/N"), "{t}");
-        assert!(t.contains("note: K_r at its lower bound 0.5"), "{t}");
+        assert!(
+            !t.contains("note:"),
+            "a given design has no bound notes: {t}"
+        );
+        // In the vehicle, K_r and C_r scale what they scale.
+        let space = crate::config::DesignConfig {
+            variables: vec!["k_r".into(), "c_r".into()],
+            ..Default::default()
+        };
+        let space = space.space().unwrap_or_else(|_| DesignSpace::paper());
+        let t = text(&crate::design::describe(
+            &Config::default(),
+            ModelKind::Full,
+            &space,
+            &[1.0, 1.5],
+        ));
+        assert!(
+            t.contains("K_r  ratio 1.0000   scales each mount's rubber stiffness"),
+            "{t}"
+        );
+        assert!(
+            t.contains("C_r  ratio 1.5000   scales each mount's rubber damping"),
+            "{t}"
+        );
     }
 }

@@ -58,6 +58,29 @@ pub fn csv(space: &DesignSpace, rows: &[ModelOutcome]) -> Result<Vec<u8>, Hemopt
     csv_records(&hdr, records)
 }
 
+/// Whether a simplified model serves on its problem, from the figures the
+/// report prints: its own improvement, whether its design meets the problem
+/// in model No. 1, and its share of model No. 1's improvement (≥ 90 %).
+pub fn verdict(r: &ModelOutcome) -> String {
+    let own = improvements(&r.own)[0];
+    let share = r.share_of_full_percent;
+    if r.own.is_none() {
+        "fails: it found no design that meets the problem in its own terms".into()
+    } else if own.is_nan() || own <= 0.0 {
+        format!(
+            "has nothing to give: its best design improves its own run-up by {own:.1} %, no better than its baseline"
+        )
+    } else if !r.meets_problem_in_full {
+        "fails: its design does not meet the problem in model No. 1".into()
+    } else if share.is_nan() || share.is_infinite() {
+        "cannot be judged: model No. 1 found no improvement of its own on this problem".into()
+    } else if share >= 90.0 {
+        format!("serves ({share:.1} % of model No. 1's run-up improvement)")
+    } else {
+        format!("falls short ({share:.1} % of model No. 1's run-up improvement)")
+    }
+}
+
 fn triple(d: &Option<DutyDesign>) -> String {
     match d {
         Some(_) => {
@@ -120,26 +143,7 @@ pub fn markdown(rows: &[ModelOutcome]) -> String {
     }
     let _ = writeln!(m);
     for r in rows.iter().filter(|r| r.model != 1) {
-        if r.own.is_none() {
-            let _ = writeln!(
-                m,
-                "- {}: model No. {} fails: it found no design that meets the problem in its own terms.",
-                r.problem, r.model
-            );
-            continue;
-        }
-        let verdict = if !r.meets_problem_in_full {
-            "fails: its design does not meet the problem in model No. 1"
-        } else if r.share_of_full_percent >= 90.0 {
-            "serves"
-        } else {
-            "falls short"
-        };
-        let _ = writeln!(
-            m,
-            "- {}: model No. {} {verdict} ({:.1} % of model No. 1's run-up improvement).",
-            r.problem, r.model, r.share_of_full_percent
-        );
+        let _ = writeln!(m, "- {}: model No. {} {}.", r.problem, r.model, verdict(r));
     }
     let _ = writeln!(m);
     m

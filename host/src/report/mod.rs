@@ -7,6 +7,8 @@
 //! - [`fig4`]: the run-up response of the optimized designs (SVG, CSV);
 //! - [`markdown`]: `report.md`, the reproduction against the paper;
 //! - [`dynstiff`]: the dynamic-stiffness sweep (SVG, CSV);
+//! - [`assessment`]: one design against the baseline (`hemopt objective`);
+//! - [`optimization`]: an optimization's outcome (`hemopt optimize`);
 //! - [`design`]: a design as text, each variable with its value and bounds;
 //! - [`campbell`]: the Campbell diagram of the damped modes (SVG);
 //! - [`fit`]: the mount fitted to measured dynamic stiffness (`[hem]` TOML,
@@ -18,6 +20,7 @@
 //! - [`csv`]: CSV documents of numbers;
 //! - [`reproduction_files`]: every document of `hemopt reproduce` as one set.
 
+pub mod assessment;
 pub mod campbell;
 pub mod csv;
 pub mod design;
@@ -29,6 +32,7 @@ pub mod fig3;
 pub mod fig4;
 pub mod fit;
 pub mod markdown;
+pub mod optimization;
 pub mod table1;
 
 use crate::config::Config;

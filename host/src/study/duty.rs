@@ -27,18 +27,71 @@ use std::sync::Mutex;
 
 use serde::Serialize;
 
-use super::duty_measure::{key, measure, plans, value, Memo};
-pub use super::duty_measure::{measure_in, shake_mm, DutyBaseline, DutyDesign};
 use super::duty_models::{compare, ModelOutcome, PROBLEMS};
-use crate::config::design::with_dimension;
-use crate::config::{Config, DesignSpace};
+use crate::config::Config;
 use crate::constrained::{decode, Decoded};
-use crate::dts_driver::{minimize_fallible_observed, DriverOptions};
 use crate::dynstiff::{DynStiffPoint, DynStiffSettings};
 use crate::error::HemoptError;
+pub use crate::models::shake_mm;
 use crate::models::ModelKind;
 use crate::pareto::{front, knee, lexicographic, Candidate};
+pub use crate::plan::{duty_value, DutyBaseline, DutyDesign};
+use crate::plan::{ObjectiveKind, Plan};
 use crate::progress::Bar;
+use crate::search::{search, Outcome, Problem, SearchOptions};
+
+/// Every design a study's searches evaluated in one model, each once.
+#[derive(Default)]
+pub(crate) struct Memo {
+    pub(crate) seen: HashMap<Vec<u64>, DutyDesign>,
+    /// Designs simulated (each: run-up, idle and road).
+    pub(crate) simulated: u64,
+}
+
+/// The exact bit pattern of a design's ratios.
+pub(crate) fn key(x: &[f64]) -> Vec<u64> {
+    x.iter().map(|v| v.to_bits()).collect()
+}
+
+/// The design at `x` under every duty in `plan`'s model, from `memo` when seen.
+pub(crate) fn measure(
+    plan: &Plan,
+    memo: &Mutex<Memo>,
+    x: &[f64],
+) -> Result<DutyDesign, HemoptError> {
+    if let Some(d) = memo.lock().ok().and_then(|m| m.seen.get(&key(x)).cloned()) {
+        return Ok(d);
+    }
+    let d = plan.duty_design(&plan.space().point("design", x)?)?;
+    if let Ok(mut m) = memo.lock() {
+        if m.seen.insert(key(x), d.clone()).is_none() && d.feasible {
+            m.simulated += 1;
+        }
+    }
+    Ok(d)
+}
+
+/// DTS on `plan`'s model at level `level` (every design through `memo`), the
+/// baseline its incumbent, ticking `bar` once per evaluation.
+pub(crate) fn search_level(
+    plan: &Plan,
+    memo: &Mutex<Memo>,
+    level: f64,
+    options: &SearchOptions,
+    bar: &Bar,
+) -> Result<Outcome, HemoptError> {
+    let limit = plan.travel_limit_mm();
+    let f = |x: &[f64]| measure(plan, memo, x).map(|d| duty_value(&d, level, limit));
+    let problem = Problem {
+        lower: plan.space().lower(),
+        upper: plan.space().upper(),
+        objective: &f,
+    };
+    // The baseline is the incumbent: a search that finds nothing better keeps it.
+    let mut options = options.clone();
+    options.incumbent = plan.incumbent(level);
+    search(&problem, &options, &mut |_, _, _| bar.inc())
+}
 
 /// How the study runs.
 #[derive(Debug, Clone, PartialEq)]
@@ -124,55 +177,34 @@ pub fn duty_study(
     settings: &DutySettings,
     bar: &Bar,
 ) -> Result<DutyStudy, HemoptError> {
-    let space = cfg.design_space()?;
-    space.check_box(&cfg.hem)?;
-    with_dimension!(space.len(), study_in(cfg, &space, settings, bar))
-}
-
-fn study_in<const N: usize>(
-    cfg: &Config,
-    space: &DesignSpace,
-    settings: &DutySettings,
-    bar: &Bar,
-) -> Result<DutyStudy, HemoptError> {
-    let p = plans(cfg, ModelKind::Full, None)?;
+    let plan = Plan::new(cfg, ModelKind::Full, ObjectiveKind::TwoDuty)?;
+    plan.space().check_box(&cfg.hem)?;
     let memo = Mutex::new(Memo::default());
-    let (lower, upper) = space.box_arrays::<N>();
-    let mut opts = DriverOptions::for_dimension(N);
-    opts.config.budget = settings.budget;
+    let options = SearchOptions::new(settings.budget, settings.seed);
     let mut runs = Vec::with_capacity(settings.levels.len());
     for &level in &settings.levels {
-        let limit = p.travel_limit_mm;
-        let f = |x: &[f64; N]| -> Result<f64, HemoptError> {
-            measure(cfg, space, &p, &memo, x).map(|d| value(&d, level, limit))
-        };
-        let out =
-            minimize_fallible_observed(f, lower, upper, &opts, settings.seed, |_, _, _| bar.inc())?;
-        let best = matches!(decode(out.best.f), Decoded::Feasible(_)).then_some(out.best.x);
+        let out = search_level(&plan, &memo, level, &options, bar)?;
+        let best = matches!(decode(out.best.f), Decoded::Feasible(_)).then(|| out.best.x.clone());
         runs.push((level, best, out));
     }
     // The paper's question: model No. 1's own answers to its problems (run here
     // when the levels lack one), then models No. 2 and No. 3's.
-    let mut own = Vec::new();
+    let mut extra = Vec::new();
     for (_, level) in PROBLEMS {
-        let run = runs
-            .iter()
-            .find(|r| r.0 == level || (r.0.is_infinite() && level.is_infinite()));
-        own.push(match run {
-            Some(r) => r.2.clone(),
-            None => {
-                let limit = p.travel_limit_mm;
-                let f = |x: &[f64; N]| -> Result<f64, HemoptError> {
-                    measure(cfg, space, &p, &memo, x).map(|d| value(&d, level, limit))
-                };
-                minimize_fallible_observed(f, lower, upper, &opts, settings.seed, |_, _, _| {
-                    bar.inc()
-                })?
-            }
-        });
+        if !runs.iter().any(|r| same_level(r.0, level)) {
+            extra.push((level, search_level(&plan, &memo, level, &options, bar)?));
+        }
     }
-    let own_refs: Vec<_> = own.iter().collect();
-    let models = compare(cfg, space, &opts, settings.seed, &p, &memo, &own_refs, bar)?;
+    let own: Vec<&Outcome> = PROBLEMS
+        .iter()
+        .filter_map(|&(_, level)| {
+            runs.iter()
+                .find(|r| same_level(r.0, level))
+                .map(|r| &r.2)
+                .or_else(|| extra.iter().find(|e| same_level(e.0, level)).map(|e| &e.1))
+        })
+        .collect();
+    let models = compare(&plan, &options, &memo, &own, bar)?;
     let memo = memo.into_inner().unwrap_or_default();
     let mut designs: Vec<DutyDesign> = memo.seen.into_values().collect();
     designs.sort_by(|a, b| lexicographic(&a.ratios, &b.ratios));
@@ -186,7 +218,7 @@ fn study_in<const N: usize>(
         .iter()
         .map(|(level, best, out)| SubProblem {
             level: *level,
-            best: best.and_then(|x| find(&x)),
+            best: best.as_ref().and_then(|x| find(x)),
             local_optima: out
                 .local_optima
                 .iter()
@@ -216,7 +248,7 @@ fn study_in<const N: usize>(
         .min_by(|(_, a), (_, b)| a.runup_ratio.total_cmp(&b.runup_ratio))
         .map(|(i, _)| i);
     Ok(DutyStudy {
-        baseline: p.baseline(),
+        baseline: plan.baseline(),
         designs,
         sub_problems,
         front: fr,
@@ -225,6 +257,11 @@ fn study_in<const N: usize>(
         simulated: memo.simulated,
         models,
     })
+}
+
+/// Whether two ε levels are the same (∞ included).
+fn same_level(a: f64, b: f64) -> bool {
+    a == b || (a.is_infinite() && b.is_infinite())
 }
 
 /// A named design's dynamic stiffness at one amplitude.

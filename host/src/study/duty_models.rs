@@ -23,17 +23,15 @@ use std::sync::Mutex;
 
 use serde::Serialize;
 
-use super::duty_measure::{measure, plans, value, DutyDesign, Memo, Plans};
-use crate::config::{Config, DesignSpace};
+use super::duty::{measure, search_level, Memo};
 use crate::constrained::{decode, Decoded};
-use crate::dts_driver::{minimize_fallible_observed, DriverOptions, DtsOutcome};
 use crate::error::HemoptError;
-use crate::models::reduced::ReducedBase;
 use crate::models::ModelKind;
+use crate::plan::{duty_value, DutyDesign, ObjectiveKind, Plan};
 use crate::progress::Bar;
+use crate::search::{Outcome, SearchOptions};
 
-/// The level of the two-duty problem: neither low-speed ratio above 1.
-pub const TWO_DUTY_LEVEL: f64 = 1.0;
+pub use crate::plan::TWO_DUTY_LEVEL;
 
 /// The two problems every model is optimized on: `(name, ε)`.
 pub const PROBLEMS: [(&str, f64); 2] = [("paper", f64::INFINITY), ("two-duty", TWO_DUTY_LEVEL)];
@@ -69,11 +67,6 @@ pub struct ModelOutcome {
     pub share_of_full_percent: f64,
 }
 
-/// Whether `d` (measured in model No. 1) meets the problem of level `level`.
-fn meets(d: &DutyDesign, level: f64) -> bool {
-    d.feasible && (!level.is_finite() || d.low_ratio() <= level)
-}
-
 /// The run-up improvement of `d` (%).
 fn runup_percent(d: &DutyDesign) -> f64 {
     d.improvements_percent()[0]
@@ -81,35 +74,29 @@ fn runup_percent(d: &DutyDesign) -> f64 {
 
 /// The feasible best design of a run and its feasible local optima, best first
 /// (the best among them).
-fn designs_of<const N: usize>(out: &DtsOutcome<N>) -> (Option<[f64; N]>, Vec<[f64; N]>) {
-    let best = matches!(decode(out.best.f), Decoded::Feasible(_)).then_some(out.best.x);
+fn designs_of(out: &Outcome) -> (Option<Vec<f64>>, Vec<Vec<f64>>) {
+    let best = matches!(decode(out.best.f), Decoded::Feasible(_)).then(|| out.best.x.clone());
     let optima = out
         .local_optima
         .iter()
         .filter(|o| matches!(decode(o.f), Decoded::Feasible(_)))
-        .map(|o| o.x)
+        .map(|o| o.x.clone())
         .collect();
     (best, optima)
 }
 
-/// Run DTS on `p`'s model for every problem of [`PROBLEMS`], then put each
-/// answer into model No. 1 (`full`, `full_memo`). Model No. 1's own rows come
-/// from its runs, `full_runs` (one per problem, in that order).
-#[allow(clippy::too_many_arguments)]
-pub(super) fn compare<const N: usize>(
-    cfg: &Config,
-    space: &DesignSpace,
-    opts: &DriverOptions,
-    seed: u64,
-    full: &Plans,
+/// Run DTS on models No. 2 and No. 3 for every problem of [`PROBLEMS`], then
+/// put each answer into model No. 1 (`full`, `full_memo`). Model No. 1's own
+/// rows come from its runs, `full_runs` (one per problem, in that order).
+pub(super) fn compare(
+    full: &Plan,
+    options: &SearchOptions,
     full_memo: &Mutex<Memo>,
-    full_runs: &[&DtsOutcome<N>],
+    full_runs: &[&Outcome],
     bar: &Bar,
 ) -> Result<Vec<ModelOutcome>, HemoptError> {
-    let (lower, upper) = space.box_arrays::<N>();
-    let limit = full.travel_limit_mm;
-    let body: ReducedBase = crate::models::reduced::record_body_motion(cfg, &full.road)?;
-    let in_full = |x: &[f64; N]| measure(cfg, space, full, full_memo, x);
+    let limit = full.travel_limit_mm();
+    let in_full = |x: &Vec<f64>| measure(full, full_memo, x);
     let mut rows = Vec::new();
     let mut full_best = Vec::new();
     for (&(problem, level), out) in PROBLEMS.iter().zip(full_runs) {
@@ -122,35 +109,39 @@ pub(super) fn compare<const N: usize>(
             level,
             in_full: own.clone(),
             best_optimum_in_full: own.clone(),
-            meets_problem_in_full: own.as_ref().is_some_and(|d| meets(d, level)),
-            best_optimum_meets_problem_in_full: own.as_ref().is_some_and(|d| meets(d, level)),
+            meets_problem_in_full: own.as_ref().is_some_and(|d| d.meets(level)),
+            best_optimum_meets_problem_in_full: own.as_ref().is_some_and(|d| d.meets(level)),
             share_of_full_percent: if own.is_some() { 100.0 } else { f64::NAN },
             own,
             local_optima: optima.len(),
             evaluations: out.evaluations,
         });
     }
+    // Model No. 2 records model No. 1's body on the road; model No. 3 stands
+    // on the same record.
+    let mut road = None;
     for kind in [ModelKind::Powertrain, ModelKind::Single] {
-        let p = plans(cfg, kind, Some(body.clone()))?;
+        let p = Plan::new_through(
+            full.cfg(),
+            kind,
+            ObjectiveKind::TwoDuty,
+            road.as_ref(),
+            &|e| e(),
+        )?;
+        road = p.road().cloned();
         let memo = Mutex::new(Memo::default());
         for (&(problem, level), &reference) in PROBLEMS.iter().zip(&full_best) {
-            let f = |x: &[f64; N]| -> Result<f64, HemoptError> {
-                measure(cfg, space, &p, &memo, x).map(|d| value(&d, level, limit))
-            };
-            let out = minimize_fallible_observed(f, lower, upper, opts, seed, |_, _, _| bar.inc())?;
+            let out = search_level(&p, &memo, level, options, bar)?;
             let (best, optima) = designs_of(&out);
-            let own = best
-                .as_ref()
-                .map(|x| measure(cfg, space, &p, &memo, x))
-                .transpose()?;
+            let own = best.as_ref().map(|x| measure(&p, &memo, x)).transpose()?;
             let transferred = best.as_ref().map(in_full).transpose()?;
             let mut best_in_full: Option<DutyDesign> = None;
             for x in &optima {
                 let d = in_full(x)?;
-                let v = value(&d, level, limit);
+                let v = duty_value(&d, level, limit);
                 if best_in_full
                     .as_ref()
-                    .is_none_or(|b| v < value(b, level, limit))
+                    .is_none_or(|b| v < duty_value(b, level, limit))
                 {
                     best_in_full = Some(d);
                 }
@@ -160,14 +151,14 @@ pub(super) fn compare<const N: usize>(
                 problem,
                 level,
                 own,
-                meets_problem_in_full: transferred.as_ref().is_some_and(|d| meets(d, level)),
+                meets_problem_in_full: transferred.as_ref().is_some_and(|d| d.meets(level)),
                 share_of_full_percent: transferred
                     .as_ref()
                     .map_or(f64::NAN, |d| 100.0 * runup_percent(d) / reference),
                 in_full: transferred,
                 best_optimum_meets_problem_in_full: best_in_full
                     .as_ref()
-                    .is_some_and(|d| meets(d, level)),
+                    .is_some_and(|d| d.meets(level)),
                 best_optimum_in_full: best_in_full,
                 local_optima: optima.len(),
                 evaluations: out.evaluations,

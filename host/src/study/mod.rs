@@ -1,25 +1,24 @@
-//! The paper's studies: the optimization of each model (Section IV, here), the
-//! steady state at constant speed ([`steady`]), the parameter study of Fig. 3
-//! (Section III, [`params`]) and the run-up curves of Fig. 4 (Section V,
-//! [`runup`]); beyond the paper, one design under every duty in any model
-//! ([`duty_measure`]), every duty of the mount at once ([`duty`]) and the
-//! paper's question under every duty ([`duty_models`]);
-//! what a search minimizes ([`objective`]); the multi-fidelity strategy and its
-//! comparison with plain DTS and the transfer ([`fidelity`]); the stages of a
-//! reproduction side by side on one pool, metered ([`stages`]). Table I and the
+//! The paper's studies: the optimization of a model (Section IV, here:
+//! [`optimize`]), the steady state at constant speed ([`steady`]), the parameter
+//! study of Fig. 3 (Section III, [`params`]) and the run-up curves of Fig. 4
+//! (Section V, [`runup`]); beyond the paper, every duty of the mount at once
+//! ([`duty`]) and the paper's question under every duty ([`duty_models`]); the
+//! multi-fidelity strategy and its comparison with plain DTS and the transfer
+//! ([`fidelity`]); the stages of a reproduction side by side on one pool,
+//! metered ([`stages`]). What a search minimizes is a [`Plan`]
+//! (`crate::plan`); every search runs through `crate::search`. Table I and the
 //! whole reproduction are `reproduce`.
 
 pub mod duty;
-pub mod duty_measure;
 pub mod duty_models;
 pub mod fidelity;
-pub mod objective;
+pub mod optimization;
 pub mod params;
 pub mod runup;
 pub mod stages;
 pub mod steady;
 
-pub use objective::ObjectiveKind;
+pub use crate::plan::{Evaluation, ObjectiveKind, Through};
 pub use params::{
     parameter_study, parameter_study_through, scaled_parameter, study_parameter_key, Infeasible,
     Influence, StudyCurve, StudyOutcome, StudySettings, STUDY_PARAMETERS,
@@ -29,12 +28,11 @@ pub use steady::{steady_peak, SteadyPeak, SteadySettings};
 
 use serde::Serialize;
 
-use crate::config::design::with_dimension;
-use crate::config::{Config, DesignSpace, Method};
-use crate::dts_driver::{minimize_fallible_observed, DriverOptions};
+use crate::config::{Config, Method};
 use crate::error::{design_context, integrator_hint, HemoptError, SpeedAt};
-use crate::models::ModelKind;
+use crate::plan::Plan;
 use crate::progress::Bar;
+use crate::search::{search, Found, Problem, SearchOptions};
 
 /// What to change when an integration fails, in the configuration's words.
 pub fn hint(cfg: &Config) -> Option<String> {
@@ -52,25 +50,19 @@ pub fn run_up_at(cfg: &Config) -> Option<SpeedAt> {
     cfg.run_up.profile().ok().map(SpeedAt)
 }
 
-/// The objective in model No. 1 (the reference) of the design `ratios` found
-/// in model No. `from`: the paper's transfer (Table I). A failure names the
-/// design and where it came from.
-pub fn reference_objective(
-    cfg: &Config,
-    objective: ObjectiveKind,
-    space: &DesignSpace,
-    from: u8,
-    ratios: &[f64],
-) -> Result<f64, HemoptError> {
-    let d = space.point("design", ratios)?;
-    objective.evaluate(cfg, ModelKind::Full, &d).map_err(|e| {
+/// The value in `plan` (model No. 1's, the reference) of the design `ratios`
+/// found in model No. `from`: the paper's transfer (Table I). A failure names
+/// the design and where it came from.
+pub fn transferred_value(plan: &Plan, from: u8, ratios: &[f64]) -> Result<f64, HemoptError> {
+    plan.value_at(ratios).map_err(|e| {
         e.in_run(
             format!(
-                "model No. 1 with the design of model No. {from}, {}",
-                design_context(space, ratios)
+                "model No. {} with the design of model No. {from}, {}",
+                plan.kind().number(),
+                design_context(plan.space(), ratios)
             ),
-            run_up_at(cfg),
-            hint(cfg),
+            run_up_at(plan.cfg()),
+            hint(plan.cfg()),
         )
     })
 }
@@ -84,6 +76,10 @@ pub struct DesignResult {
     pub objective: f64,
     /// Improvement over the baseline in that model (%).
     pub improvement_percent: f64,
+    /// Each variable with its value in that model (the global optimum of a
+    /// report only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub design: Option<Vec<crate::design::DesignVariable>>,
 }
 
 /// The outcome of `hemopt optimize`.
@@ -93,8 +89,11 @@ pub struct OptimizeReport {
     pub model: u8,
     /// Objective of the baseline design.
     pub baseline_objective: f64,
-    /// The global optimum found.
+    /// The global optimum found: the search's best, or the baseline when the
+    /// search found nothing better (`improved` false).
     pub global: DesignResult,
+    /// Whether the search found a design better than the baseline.
+    pub improved: bool,
     /// Distinct local optima, best first, pairwise ≥ `d_min` apart (the first is
     /// the global optimum).
     pub local_optima: Vec<DesignResult>,
@@ -104,115 +103,59 @@ pub struct OptimizeReport {
     pub termination: &'static str,
     /// Evaluations that failed (counted as worst).
     pub failed_evaluations: u64,
+    /// The first failed evaluation's error (its number and message), if any
+    /// failed with one.
+    pub first_failure: Option<String>,
     /// Seed of the run.
     pub seed: u64,
     /// Minimum distance between reported optima (ratio units, eq. (32)).
     pub d_min: f64,
 }
 
-/// One evaluation of a study (an objective, a steady-state run), ready to run.
-pub type Evaluation<'a, T = f64> = dyn Fn() -> Result<T, HemoptError> + Sync + 'a;
-
-/// How a study runs each of its evaluations (an optimization's, its baseline's
-/// too; the parameter study's steady-state runs): [`optimize`] calls them as
-/// they are (`&|e| e()`); a caller that meters them or stops them early runs
-/// them through its own function.
-pub type Through<'a, T = f64> = dyn Fn(&Evaluation<'_, T>) -> Result<T, HemoptError> + Sync + 'a;
-
-/// Run DTS on model `kind` with `budget` evaluations, telling them to `bar`
-/// (made by [`Progress::optimization`](crate::progress::Progress::optimization)).
+/// Run DTS on `plan` with `budget` evaluations from `seed`, each evaluation run
+/// through `through`, telling them to `bar` (made by
+/// [`Progress::optimization`](crate::progress::Progress::optimization)). The
+/// baseline is the search's incumbent when it lies in the design box: the
+/// optimum reported is never worse than it.
 pub fn optimize(
-    cfg: &Config,
-    kind: ModelKind,
-    budget: u64,
-    seed: u64,
-    bar: &Bar,
-) -> Result<OptimizeReport, HemoptError> {
-    optimize_through(cfg, kind, budget, seed, bar, &|e| e())
-}
-
-/// [`optimize`] with each evaluation run through `through`.
-pub fn optimize_through(
-    cfg: &Config,
-    kind: ModelKind,
+    plan: &Plan,
     budget: u64,
     seed: u64,
     bar: &Bar,
     through: &Through<'_>,
 ) -> Result<OptimizeReport, HemoptError> {
-    optimize_with_through(cfg, kind, ObjectiveKind::Paper, budget, seed, bar, through)
-}
-
-/// [`optimize`] for the objective `objective`.
-pub fn optimize_with(
-    cfg: &Config,
-    kind: ModelKind,
-    objective: ObjectiveKind,
-    budget: u64,
-    seed: u64,
-    bar: &Bar,
-) -> Result<OptimizeReport, HemoptError> {
-    optimize_with_through(cfg, kind, objective, budget, seed, bar, &|e| e())
-}
-
-/// [`optimize_with`], each evaluation run through `through`.
-fn optimize_with_through(
-    cfg: &Config,
-    kind: ModelKind,
-    objective: ObjectiveKind,
-    budget: u64,
-    seed: u64,
-    bar: &Bar,
-    through: &Through<'_>,
-) -> Result<OptimizeReport, HemoptError> {
-    let space = cfg.design_space()?;
-    space.check_box(&cfg.hem)?;
-    with_dimension!(
-        space.len(),
-        optimize_in(cfg, &space, kind, objective, budget, seed, bar, through)
-    )
-}
-
-/// [`optimize`] over the `N` variables of `space`, each evaluation run through
-/// `through`.
-#[allow(clippy::too_many_arguments)]
-fn optimize_in<const N: usize>(
-    cfg: &Config,
-    space: &DesignSpace,
-    kind: ModelKind,
-    objective: ObjectiveKind,
-    budget: u64,
-    seed: u64,
-    bar: &Bar,
-    through: &Through<'_>,
-) -> Result<OptimizeReport, HemoptError> {
-    let base = through(&|| objective.evaluate(cfg, kind, &space.baseline()))?;
+    let space = plan.space();
+    let base = plan.baseline_value();
     bar.baseline(base);
-    let mut opts = DriverOptions::for_dimension(N);
-    opts.config.budget = budget;
-    let d_min = opts.config.d_min;
-    let f = |x: &[f64; N]| -> Result<f64, HemoptError> {
-        let d = space.point("design", x)?;
-        through(&|| objective.evaluate(cfg, kind, &d))
+    let f = |x: &[f64]| through(&|| plan.value_at(x));
+    let problem = Problem {
+        lower: space.lower(),
+        upper: space.upper(),
+        objective: &f,
     };
-    let (lower, upper) = space.box_arrays::<N>();
-    let out = minimize_fallible_observed(f, lower, upper, &opts, seed, |done, _, j| {
-        bar.evaluated(done, j)
-    })?;
-    let result = |x: [f64; N], j: f64| DesignResult {
-        ratios: x.to_vec(),
-        objective: j,
-        improvement_percent: objective.improvement_percent(base, j),
+    let mut options = SearchOptions::new(budget, seed);
+    options.incumbent = plan.incumbent(crate::plan::TWO_DUTY_LEVEL);
+    let out = search(&problem, &options, &mut |done, _, j| bar.evaluated(done, j))?;
+    let objective = plan.objective();
+    let result = |p: &Found| DesignResult {
+        design: None,
+        ratios: p.x.clone(),
+        objective: p.f,
+        improvement_percent: objective.improvement_percent(base, p.f),
     };
     Ok(OptimizeReport {
-        model: kind.number(),
+        model: plan.kind().number(),
         baseline_objective: base,
-        global: result(out.best.x, out.best.f),
-        local_optima: out.local_optima.iter().map(|p| result(p.x, p.f)).collect(),
+        global: result(&out.best),
+        improved: out.improved,
+        local_optima: out.local_optima.iter().map(result).collect(),
         evaluations: out.evaluations,
         termination: out.termination.as_str(),
-        failed_evaluations: out.non_finite,
+        failed_evaluations: out.failed,
+        first_failure: out
+            .first_failure
+            .map(|(k, e)| format!("evaluation {k}: {e}")),
         seed,
-        d_min,
+        d_min: out.d_min,
     })
 }

@@ -1,15 +1,15 @@
 //! The run-up response of Fig. 4: a model's band-limited output over the
 //! run-up, reduced to peak and RMS in speed bins.
 
-use hemopt_core::excitation::SpeedProfile;
 use hemopt_core::hem::Design;
-use hemopt_core::objective::{BandLimitedMeanSquare, Model, Window};
+use hemopt_core::objective::BandLimitedMeanSquare;
 use hemopt_core::ode::Integrator;
 use serde::Serialize;
 
 use crate::config::Config;
 use crate::error::HemoptError;
-use crate::models::{self, ModelKind, ModelVisitor};
+use crate::models::{self, ModelKind, Plant, Visitor};
+use crate::scenario::Scenario;
 
 /// Band-limited output of a model over the run-up, reduced to speed bins.
 #[derive(Debug, Clone, Serialize)]
@@ -26,14 +26,13 @@ pub struct RunUpCurve {
 
 struct RunUpVisitor<'a> {
     cfg: &'a Config,
-    profile: SpeedProfile<f64>,
-    window: Window<f64>,
+    scenario: &'a Scenario,
     bin_rpm: f64,
 }
 
-impl ModelVisitor for RunUpVisitor<'_> {
+impl Visitor for RunUpVisitor<'_> {
     type Out = RunUpCurve;
-    fn visit<M: Model<f64, N> + Sync, I: Integrator<f64, N, M>, const N: usize>(
+    fn visit<M: Plant<N>, I: Integrator<f64, N, M>, const N: usize>(
         self,
         model: &M,
         integ: I,
@@ -44,10 +43,11 @@ impl ModelVisitor for RunUpVisitor<'_> {
         let mut peak = vec![0.0f64; nb];
         let mut sum = vec![0.0f64; nb];
         let mut cnt = vec![0usize; nb];
-        let mut acc = BandLimitedMeanSquare::new(&self.window);
-        let profile = self.profile;
-        let t_settle = rc.t_settle_s;
-        models::run_samples(model, integ, &self.window, names, |t, y| {
+        let window = self.scenario.window();
+        let mut acc = BandLimitedMeanSquare::new(window);
+        let profile = self.scenario.profile();
+        let t_settle = window.t_start();
+        models::run_samples(model, integ, window, names, |t, y| {
             let v = acc.push(t, model.output(t, y));
             if t >= t_settle {
                 let b = ((profile.rpm(t) - rc.rpm_start) / self.bin_rpm) as usize;
@@ -79,17 +79,15 @@ pub fn run_up_curve(
     design: &dyn Design<f64>,
     bin_rpm: f64,
 ) -> Result<RunUpCurve, HemoptError> {
-    let profile = cfg.run_up.profile()?;
-    let window = cfg.window()?;
-    models::visit_model(
+    let scenario = Scenario::run_up(cfg)?;
+    models::run(
         cfg,
         kind,
         design,
-        profile,
+        &scenario,
         RunUpVisitor {
             cfg,
-            profile,
-            window,
+            scenario: &scenario,
             bin_rpm,
         },
     )

@@ -3,13 +3,14 @@
 
 use hemopt_core::excitation::SpeedProfile;
 use hemopt_core::hem::Design;
-use hemopt_core::objective::{Biquad, Model};
+use hemopt_core::objective::Biquad;
 use hemopt_core::ode::Integrator;
 use serde::Serialize;
 
 use crate::config::Config;
 use crate::error::HemoptError;
-use crate::models::{self, ModelKind, ModelVisitor};
+use crate::models::{self, ModelKind, Plant, Visitor};
+use crate::scenario::Scenario;
 
 #[derive(Debug, Clone, Copy, Serialize, PartialEq)]
 pub struct SteadyPeak {
@@ -40,9 +41,9 @@ struct SteadyVisitor<'a> {
     settings: SteadySettings,
 }
 
-impl ModelVisitor for SteadyVisitor<'_> {
+impl Visitor for SteadyVisitor<'_> {
     type Out = SteadyPeak;
-    fn visit<M: Model<f64, N> + Sync, I: Integrator<f64, N, M>, const N: usize>(
+    fn visit<M: Plant<N>, I: Integrator<f64, N, M>, const N: usize>(
         self,
         model: &M,
         mut integ: I,
@@ -103,11 +104,14 @@ pub fn steady_peak(
     settings: SteadySettings,
 ) -> Result<SteadyPeak, HemoptError> {
     let profile = SpeedProfile::constant(rpm)?;
-    models::visit_model(
+    // The run is as long as the steadiness needs, up to `t_max`; the
+    // scenario's window only fixes the sampling.
+    let scenario = Scenario::driven(cfg, profile, settings.t_max.max(60.0 / rpm))?;
+    models::run(
         cfg,
         kind,
         design,
-        profile,
+        &scenario,
         SteadyVisitor { cfg, rpm, settings },
     )
 }

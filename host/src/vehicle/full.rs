@@ -14,12 +14,11 @@ use hemopt_core::excitation::SpeedProfile;
 use hemopt_core::hem::{Design, HemParams};
 use hemopt_core::objective::Model;
 use hemopt_core::ode::System;
-use serde::Serialize;
 
 use super::config::VehicleConfig;
-use super::dynamics::{design, Dynamics};
+use super::model::VehicleModel;
 use super::structure::Structure;
-use super::{MountForce, VehicleError, VehicleSystem, FLUID_STATES, MOUNTS};
+use super::{VehicleError, FLUID_STATES};
 use crate::engine::EngineCoefficients;
 use crate::road::body::BodySample;
 use crate::road::{WheelInput, WHEELS};
@@ -41,38 +40,10 @@ pub const FULL_STATE_NAMES: [&str; 47] = [
     "m2_q_d", "m2_x_d", "m3_p_b", "m3_p_1", "m3_p_2", "m3_q_b", "m3_q_i", "m3_q_d", "m3_x_d",
 ];
 
-/// One sample of a model No. 1 time series.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct FullVehicleSample {
-    /// Time (s).
-    pub t_s: f64,
-    /// Engine speed (rpm).
-    pub rpm: f64,
-    /// Seat-point vertical acceleration (m/s²).
-    pub seat_acceleration_m_s2: f64,
-    /// Vertical force of mount 1 on the body, positive down (N).
-    pub mount1_vertical_force_n: f64,
-    /// Vertical force of mount 2 on the body, positive down (N).
-    pub mount2_vertical_force_n: f64,
-    /// Vertical force of mount 3 on the body, positive down (N).
-    pub mount3_vertical_force_n: f64,
-    /// Engine CG vertical displacement (m).
-    pub engine_vertical_m: f64,
-    /// Body heave (m).
-    pub body_heave_m: f64,
-    /// Body roll (rad).
-    pub body_roll_rad: f64,
-    /// Body pitch (rad).
-    pub body_pitch_rad: f64,
-}
-
 /// Model No. 1.
-#[derive(Debug, Clone)]
-pub struct FullVehicleModel {
-    dynamics: Dynamics,
-}
+pub type FullVehicleModel = VehicleModel<FULL_STATES>;
 
-impl FullVehicleModel {
+impl VehicleModel<FULL_STATES> {
     /// Build model No. 1 (arguments as [`PowertrainModel::new`](super::powertrain::PowertrainModel::new)).
     pub fn new(
         cfg: &VehicleConfig,
@@ -81,10 +52,8 @@ impl FullVehicleModel {
         forcing: EngineCoefficients,
         profile: SpeedProfile<f64>,
     ) -> Result<Self, VehicleError> {
-        let (fluid, rubber) = design(hem, &cfg.powertrain.mounts, ratios)?;
-        let st = Structure::full(cfg, rubber)?;
-        Ok(FullVehicleModel {
-            dynamics: Dynamics::new(st, fluid, forcing, profile)?,
+        Self::assemble(&cfg.powertrain.mounts, hem, ratios, forcing, profile, |r| {
+            Structure::full(cfg, r)
         })
     }
 
@@ -113,95 +82,14 @@ impl FullVehicleModel {
         }
     }
 
-    /// The axial compression of each mount, engine against body (m).
-    pub fn mount_compressions(&self, y: &[f64; FULL_STATES]) -> [f64; MOUNTS] {
-        self.dynamics.compressions(y)
-    }
-
-    /// Each mount's fluid after the design ratios.
-    pub fn hems(&self) -> &[HemParams<f64>; MOUNTS] {
-        &self.dynamics.hems
-    }
-
-    /// The speed profile.
-    pub fn profile(&self) -> &SpeedProfile<f64> {
-        &self.dynamics.profile
-    }
-
-    /// Engine force and torque of eq. (11) at `t`, paper frame (N, N·m).
-    pub fn excitation(&self, t: f64) -> [f64; 6] {
-        self.dynamics.excitation(t)
+    /// The body's heave (m), roll and pitch (rad) at `y`.
+    pub fn body_position(&self, y: &[f64; FULL_STATES]) -> [f64; 3] {
+        std::array::from_fn(|j| y[FULL_BODY + j])
     }
 
     /// Seat-point vertical acceleration (m/s²): the objective's signal.
     pub fn seat_acceleration(&self, y: &[f64; FULL_STATES]) -> f64 {
         self.dynamics.seat_acceleration(y)
-    }
-
-    /// The forces of the three mounts on the body.
-    pub fn mount_forces(&self, y: &[f64; FULL_STATES]) -> [MountForce; MOUNTS] {
-        self.dynamics.mount_forces(y)
-    }
-
-    /// Vertical force of the three mounts on the body, positive down (N).
-    pub fn body_vertical_force(&self, y: &[f64; FULL_STATES]) -> f64 {
-        self.mount_forces(y)
-            .iter()
-            .map(MountForce::vertical_down_n)
-            .sum()
-    }
-
-    /// Kinetic + elastic (rubber, suspension, tyres) + fluid energy (J).
-    pub fn energy(&self, y: &[f64; FULL_STATES]) -> f64 {
-        self.dynamics.energy(y)
-    }
-
-    /// Absolute tolerances for a stroke `x_ref` (m), times `frac`.
-    pub fn atol(&self, x_ref: f64, frac: f64) -> [f64; FULL_STATES] {
-        let mut a = [0.0; FULL_STATES];
-        self.dynamics.atol(x_ref, frac, &mut a);
-        a
-    }
-
-    /// One time-series sample.
-    pub fn sample(&self, t: f64, y: &[f64; FULL_STATES]) -> FullVehicleSample {
-        let f = self.mount_forces(y);
-        FullVehicleSample {
-            t_s: t,
-            rpm: self.dynamics.profile.rpm(t),
-            seat_acceleration_m_s2: self.seat_acceleration(y),
-            mount1_vertical_force_n: f[0].vertical_down_n(),
-            mount2_vertical_force_n: f[1].vertical_down_n(),
-            mount3_vertical_force_n: f[2].vertical_down_n(),
-            engine_vertical_m: y[0],
-            body_heave_m: y[6],
-            body_roll_rad: y[7],
-            body_pitch_rad: y[8],
-        }
-    }
-}
-
-impl System<f64, FULL_STATES> for FullVehicleModel {
-    fn rhs(&self, t: f64, y: &[f64; FULL_STATES], dydt: &mut [f64; FULL_STATES]) {
-        self.dynamics.rhs(t, y, dydt);
-    }
-
-    fn jacobian(
-        &self,
-        t: f64,
-        y: &[f64; FULL_STATES],
-        jac: &mut [[f64; FULL_STATES]; FULL_STATES],
-        dfdt: &mut [f64; FULL_STATES],
-    ) -> bool {
-        self.dynamics.jacobian(y, jac);
-        self.dynamics.time_derivative(t, dfdt);
-        true
-    }
-}
-
-impl VehicleSystem for FullVehicleModel {
-    fn dynamics(&self) -> &Dynamics {
-        &self.dynamics
     }
 }
 

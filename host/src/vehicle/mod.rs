@@ -12,6 +12,8 @@
 //! - [`structure`]: the linear mechanical part (mass, stiffness, damping, mount
 //!   geometry), built from the configuration;
 //! - [`dynamics`]: the first-order system both models share, and its outputs;
+//! - [`model`]: the one model type over it, [`VehicleModel`] of the state
+//!   size (models No. 1 and No. 2 are its two sizes);
 //! - [`solve`]: its analytic Jacobian and the structured Rosenbrock solve, with
 //!   `schur.rs` the mechanical complement's factorization (leaf coordinates first);
 //! - [`frame`], [`algebra`], [`error`]: the two frames, small dense helpers, the
@@ -51,6 +53,7 @@ pub mod dynamics;
 pub mod error;
 pub mod frame;
 pub mod full;
+pub mod model;
 pub mod powertrain;
 mod schur;
 pub mod solve;
@@ -61,6 +64,7 @@ use hemopt_core::hem::HEM_STATES;
 pub use dynamics::MountForce;
 pub use error::VehicleError;
 pub use frame::{nvh_to_paper, paper_to_nvh, tensor_nvh_to_paper};
+pub use model::VehicleModel;
 pub use solve::{rosenbrock, VehicleSolve, VehicleSystem};
 
 /// Number of mounts (all three are HEMs by default).

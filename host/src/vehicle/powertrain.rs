@@ -11,16 +11,14 @@
 use hemopt_core::excitation::SpeedProfile;
 use hemopt_core::hem::{Design, HemParams};
 use hemopt_core::objective::Model;
-use hemopt_core::ode::System;
-use serde::Serialize;
 
 use std::sync::Arc;
 
 use super::base::BaseMaps;
 use super::config::PowertrainConfig;
-use super::dynamics::{design, Dynamics};
+use super::model::VehicleModel;
 use super::structure::Structure;
-use super::{MountForce, VehicleError, VehicleSystem, FLUID_STATES, MOUNTS};
+use super::{VehicleError, FLUID_STATES};
 use crate::engine::EngineCoefficients;
 use crate::road::body::BodyMotion;
 
@@ -37,32 +35,10 @@ pub const POWERTRAIN_STATE_NAMES: [&str; 33] = [
     "m3_p_2", "m3_q_b", "m3_q_i", "m3_q_d", "m3_x_d",
 ];
 
-/// One sample of a model No. 2 time series.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct PowertrainSample {
-    /// Time (s).
-    pub t_s: f64,
-    /// Engine speed (rpm).
-    pub rpm: f64,
-    /// Total vertical force on the ground, positive down (N).
-    pub ground_vertical_force_n: f64,
-    /// Vertical force of mount 1 on the ground, positive down (N).
-    pub mount1_vertical_force_n: f64,
-    /// Vertical force of mount 2 on the ground, positive down (N).
-    pub mount2_vertical_force_n: f64,
-    /// Vertical force of mount 3 on the ground, positive down (N).
-    pub mount3_vertical_force_n: f64,
-    /// Engine CG vertical displacement (m).
-    pub engine_vertical_m: f64,
-}
-
 /// Model No. 2.
-#[derive(Debug, Clone)]
-pub struct PowertrainModel {
-    dynamics: Dynamics,
-}
+pub type PowertrainModel = VehicleModel<POWERTRAIN_STATES>;
 
-impl PowertrainModel {
+impl VehicleModel<POWERTRAIN_STATES> {
     /// Build model No. 2 from the mechanical data, the baseline mount fluid `hem`
     /// (used by all three mounts), the design ratios (K_r scales every rubber
     /// stiffness; C_1, I_i, R_i, C_b scale the fluid via `HemParams::with_design`),
@@ -74,10 +50,8 @@ impl PowertrainModel {
         forcing: EngineCoefficients,
         profile: SpeedProfile<f64>,
     ) -> Result<Self, VehicleError> {
-        let (fluid, rubber) = design(hem, &cfg.mounts, ratios)?;
-        let st = Structure::powertrain(cfg, rubber)?;
-        Ok(PowertrainModel {
-            dynamics: Dynamics::new(st, fluid, forcing, profile)?,
+        Self::assemble(&cfg.mounts, hem, ratios, forcing, profile, |r| {
+            Structure::powertrain(cfg, r)
         })
     }
 
@@ -88,94 +62,10 @@ impl PowertrainModel {
         self
     }
 
-    /// The axial compression of each mount, engine against base (m).
-    pub fn mount_compressions(&self, y: &[f64; POWERTRAIN_STATES]) -> [f64; MOUNTS] {
-        self.dynamics.compressions(y)
-    }
-
-    /// Each mount's fluid after the design ratios.
-    pub fn hems(&self) -> &[HemParams<f64>; MOUNTS] {
-        &self.dynamics.hems
-    }
-
-    /// The engine excitation.
-    pub fn forcing(&self) -> &EngineCoefficients {
-        &self.dynamics.forcing
-    }
-
-    /// The speed profile.
-    pub fn profile(&self) -> &SpeedProfile<f64> {
-        &self.dynamics.profile
-    }
-
-    /// Engine force and torque of eq. (11) at `t`, paper frame `[F_x, F_y, F_z,
-    /// T_x, T_y, T_z]` (N, N·m).
-    pub fn excitation(&self, t: f64) -> [f64; 6] {
-        self.dynamics.excitation(t)
-    }
-
-    /// The forces of the three mounts.
-    pub fn mount_forces(&self, y: &[f64; POWERTRAIN_STATES]) -> [MountForce; MOUNTS] {
-        self.dynamics.mount_forces(y)
-    }
-
     /// Vertical force transmitted to the ground, summed over the mounts, positive
     /// down (N): the objective's signal.
     pub fn ground_vertical_force(&self, y: &[f64; POWERTRAIN_STATES]) -> f64 {
-        self.mount_forces(y)
-            .iter()
-            .map(MountForce::vertical_down_n)
-            .sum()
-    }
-
-    /// Kinetic + rubber + fluid energy (J).
-    pub fn energy(&self, y: &[f64; POWERTRAIN_STATES]) -> f64 {
-        self.dynamics.energy(y)
-    }
-
-    /// Absolute tolerances for a stroke `x_ref` (m), times `frac`.
-    pub fn atol(&self, x_ref: f64, frac: f64) -> [f64; POWERTRAIN_STATES] {
-        let mut a = [0.0; POWERTRAIN_STATES];
-        self.dynamics.atol(x_ref, frac, &mut a);
-        a
-    }
-
-    /// One time-series sample.
-    pub fn sample(&self, t: f64, y: &[f64; POWERTRAIN_STATES]) -> PowertrainSample {
-        let f = self.mount_forces(y);
-        PowertrainSample {
-            t_s: t,
-            rpm: self.dynamics.profile.rpm(t),
-            ground_vertical_force_n: f.iter().map(MountForce::vertical_down_n).sum(),
-            mount1_vertical_force_n: f[0].vertical_down_n(),
-            mount2_vertical_force_n: f[1].vertical_down_n(),
-            mount3_vertical_force_n: f[2].vertical_down_n(),
-            engine_vertical_m: y[0],
-        }
-    }
-}
-
-impl System<f64, POWERTRAIN_STATES> for PowertrainModel {
-    fn rhs(&self, t: f64, y: &[f64; POWERTRAIN_STATES], dydt: &mut [f64; POWERTRAIN_STATES]) {
-        self.dynamics.rhs(t, y, dydt);
-    }
-
-    fn jacobian(
-        &self,
-        t: f64,
-        y: &[f64; POWERTRAIN_STATES],
-        jac: &mut [[f64; POWERTRAIN_STATES]; POWERTRAIN_STATES],
-        dfdt: &mut [f64; POWERTRAIN_STATES],
-    ) -> bool {
-        self.dynamics.jacobian(y, jac);
-        self.dynamics.time_derivative(t, dfdt);
-        true
-    }
-}
-
-impl VehicleSystem for PowertrainModel {
-    fn dynamics(&self) -> &Dynamics {
-        &self.dynamics
+        self.base_vertical_force(y)
     }
 }
 

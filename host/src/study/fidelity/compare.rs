@@ -17,8 +17,9 @@ use crate::config::Config;
 use crate::cpu_time::CpuClock;
 use crate::error::HemoptError;
 use crate::models::ModelKind;
+use crate::plan::Plan;
 use crate::progress::Progress;
-use crate::study::{optimize_with, ObjectiveKind};
+use crate::study::{optimize, ObjectiveKind};
 
 /// Settings of the study.
 #[derive(Debug, Clone)]
@@ -118,6 +119,13 @@ pub fn fidelity_study(
         .collect();
     let mut runs = Vec::new();
     let wall_time = CpuClock::start().is_wall();
+    // The plans (the baselines' references, shared by every seed) are built
+    // once; a seed's CPU time is its searches' and transfers' own.
+    let full = Plan::new(cfg, ModelKind::Full, s.objective)?;
+    let cheap = [ModelKind::Powertrain, ModelKind::Single]
+        .map(|via| Plan::new_through(cfg, via, s.objective, full.road(), &|e| e()));
+    let [p2, p3] = cheap;
+    let cheap = [p2?, p3?];
     for (k, &seed) in seeds.iter().enumerate() {
         let note = |what: &str| {
             s.progress.note(&format!(
@@ -131,7 +139,7 @@ pub fn fidelity_study(
         let bar = s
             .progress
             .optimization(1, budget, s.objective.unit(ModelKind::Full));
-        let plain = optimize_with(cfg, ModelKind::Full, s.objective, budget, seed, &bar)?;
+        let plain = optimize(&full, budget, seed, &bar, &|e| e())?;
         drop(bar);
         runs.push(SeedRun {
             strategy: "plain",
@@ -143,12 +151,13 @@ pub fn fidelity_study(
             model1_evaluations: plain.evaluations,
             cheap_evaluations: 0,
         });
-        for via in [ModelKind::Powertrain, ModelKind::Single] {
+        for cheap_plan in &cheap {
+            let via = cheap_plan.kind();
             note(&format!("through model No. {}", via.number()));
             let mut o = FidelityOptions::new(cfg, via, seed);
             o.objective = s.objective;
-            let (cheap, c1) = cheap_search(cfg, &o, &s.progress)?;
-            let (base, g, c2) = transfer_global(cfg, &o, &cheap)?;
+            let (cheap, c1) = cheap_search(cheap_plan, &o, &s.progress)?;
+            let (g, c2) = transfer_global(&full, &o, &cheap)?;
             runs.push(SeedRun {
                 strategy: "transfer",
                 model: via.number(),
@@ -159,9 +168,10 @@ pub fn fidelity_study(
                 model1_evaluations: c2.evaluations,
                 cheap_evaluations: c1.evaluations,
             });
-            let r = finish(cfg, &o, cheap, base, g, vec![c1, c2], &s.progress)?;
+            let r = finish(&full, &o, cheap, g, vec![c1, c2], &s.progress)?;
             let per = |m: u8| {
-                r.evaluations_per_model
+                r.run
+                    .evaluations_per_model
                     .iter()
                     .filter(|e| e.model == m)
                     .map(|e| e.evaluations)
@@ -173,7 +183,7 @@ pub fn fidelity_study(
                 seed,
                 improvement_percent: r.result.global.improvement_percent,
                 meets_problem: s.objective.meets(r.result.global.objective),
-                cpu_s: r.cpu_s,
+                cpu_s: r.run.cpu_s,
                 model1_evaluations: per(1),
                 cheap_evaluations: per(via.number()),
             });

@@ -22,14 +22,14 @@ pub mod compare;
 
 use serde::Serialize;
 
-use super::{optimize_with, reference_objective, DesignResult, ObjectiveKind, OptimizeReport};
-use crate::config::design::with_dimension;
-use crate::config::{Config, DesignSpace};
+use super::{optimize, transferred_value, DesignResult, ObjectiveKind, OptimizeReport};
+use crate::config::Config;
 use crate::cpu_time::CpuClock;
-use crate::dts_driver::{minimize_fallible_from, DriverOptions};
 use crate::error::HemoptError;
 use crate::models::ModelKind;
+use crate::plan::Plan;
 use crate::progress::{Bar, Progress};
+use crate::search::{search, Problem, SearchOptions, Strategy};
 
 /// Half-width of the refinement's box, as a fraction of each design variable's
 /// range (`upper − lower`): wide enough to hold model No. 1's optimum, which
@@ -108,6 +108,14 @@ pub struct FidelityReport {
     /// `evaluations` are every search evaluation in either model.
     #[serde(flatten)]
     pub result: OptimizeReport,
+    /// How it was reached.
+    #[serde(flatten)]
+    pub run: FidelityRun,
+}
+
+/// The stages of a multi-fidelity run.
+#[derive(Debug, Clone, Serialize)]
+pub struct FidelityRun {
     /// `"multi-fidelity"`.
     pub strategy: &'static str,
     /// The objective's name.
@@ -131,15 +139,15 @@ pub struct FidelityReport {
     pub transferred: Vec<DesignResult>,
 }
 
-/// Stage 1: DTS on the cheap model, with its cost.
+/// Stage 1: DTS on the cheap model's `plan`, with its cost.
 pub fn cheap_search(
-    cfg: &Config,
+    plan: &Plan,
     o: &FidelityOptions,
     progress: &Progress,
 ) -> Result<(OptimizeReport, StageCost), HemoptError> {
     let clock = CpuClock::start();
     let bar = progress.optimization(o.via.number(), o.cheap_budget, o.objective.unit(o.via));
-    let r = optimize_with(cfg, o.via, o.objective, o.cheap_budget, o.seed, &bar)?;
+    let r = optimize(plan, o.cheap_budget, o.seed, &bar, &|e| e())?;
     drop(bar);
     let cost = StageCost {
         stage: "cheap search",
@@ -150,20 +158,18 @@ pub fn cheap_search(
     Ok((r, cost))
 }
 
-/// Stage 2 begun: model No. 1's baseline and the cheap global optimum put into
-/// model No. 1 — the paper's transfer, with its cost.
+/// Stage 2 begun: the cheap global optimum put into model No. 1's `plan` — the
+/// paper's transfer, with its cost.
 pub fn transfer_global(
-    cfg: &Config,
+    plan: &Plan,
     o: &FidelityOptions,
     cheap: &OptimizeReport,
-) -> Result<(f64, DesignResult, StageCost), HemoptError> {
+) -> Result<(DesignResult, StageCost), HemoptError> {
     let clock = CpuClock::start();
-    let space = cfg.design_space()?;
-    let base = o
-        .objective
-        .evaluate(cfg, ModelKind::Full, &space.baseline())?;
-    let j = reference_objective(cfg, o.objective, &space, cheap.model, &cheap.global.ratios)?;
+    let base = plan.baseline_value();
+    let j = transferred_value(plan, cheap.model, &cheap.global.ratios)?;
     let g = DesignResult {
+        design: None,
         ratios: cheap.global.ratios.clone(),
         objective: j,
         improvement_percent: o.objective.improvement_percent(base, j),
@@ -174,7 +180,7 @@ pub fn transfer_global(
         evaluations: 1,
         cpu_s: clock.seconds(),
     };
-    Ok((base, g, cost))
+    Ok((g, cost))
 }
 
 /// The whole strategy.
@@ -183,24 +189,33 @@ pub fn multi_fidelity(
     o: &FidelityOptions,
     progress: &Progress,
 ) -> Result<FidelityReport, HemoptError> {
-    let (cheap, c1) = cheap_search(cfg, o, progress)?;
-    let (base, g, c2) = transfer_global(cfg, o, &cheap)?;
-    finish(cfg, o, cheap, base, g, vec![c1, c2], progress)
+    // Each stage's cost holds the references of its plan.
+    let clock = CpuClock::start();
+    let cheap_plan = Plan::new(cfg, o.via, o.objective)?;
+    let cheap_refs = clock.seconds();
+    let (cheap, mut c1) = cheap_search(&cheap_plan, o, progress)?;
+    c1.cpu_s += cheap_refs;
+    let clock = CpuClock::start();
+    let plan = Plan::new(cfg, ModelKind::Full, o.objective)?;
+    let refs = clock.seconds();
+    let (g, mut c2) = transfer_global(&plan, o, &cheap)?;
+    c2.cpu_s += refs;
+    finish(&plan, o, cheap, g, vec![c1, c2], progress)
 }
 
-/// Stages 2 (the local optima) and 3, after [`cheap_search`] and
-/// [`transfer_global`] (whose costs are `costs`).
+/// Stages 2 (the local optima) and 3 in model No. 1's `plan`, after
+/// [`cheap_search`] and [`transfer_global`] (whose costs are `costs`).
 pub fn finish(
-    cfg: &Config,
+    plan: &Plan,
     o: &FidelityOptions,
     cheap: OptimizeReport,
-    base: f64,
     global: DesignResult,
     mut costs: Vec<StageCost>,
     progress: &Progress,
 ) -> Result<FidelityReport, HemoptError> {
     use rayon::prelude::*;
-    let space = cfg.design_space()?;
+    let cfg = plan.cfg();
+    let base = plan.baseline_value();
     let bar = progress.optimization(1, o.budget, o.objective.unit(ModelKind::Full));
     bar.baseline(base);
     bar.evaluated(1, global.objective);
@@ -215,10 +230,11 @@ pub fn finish(
         .collect();
     let values: Vec<f64> = locals
         .par_iter()
-        .map(|l| reference_objective(cfg, o.objective, &space, cheap.model, &l.ratios))
+        .map(|l| transferred_value(plan, cheap.model, &l.ratios))
         .collect::<Result<_, _>>()?;
     let mut transferred = vec![global];
     transferred.extend(locals.iter().zip(&values).map(|(l, &j)| DesignResult {
+        design: None,
         ratios: l.ratios.clone(),
         objective: j,
         improvement_percent: o.objective.improvement_percent(base, j),
@@ -244,7 +260,7 @@ pub fn finish(
     let left = o.budget.saturating_sub(used);
     let clock = CpuClock::start();
     let refined = if left > 0 {
-        let r = refine(cfg, o, &space, &start, left, base, used, &bar)?;
+        let r = refine(plan, o, &start, left, used, &bar)?;
         costs.push(StageCost {
             stage: "refinement",
             model: 1,
@@ -257,46 +273,64 @@ pub fn finish(
     };
     drop(bar);
     let model1 = used + refined.as_ref().map_or(0, |r| r.evaluations);
-    let (mut candidates, termination, failed) = match refined {
-        Some(r) => (r.optima, r.termination, r.failed),
-        None => (Vec::new(), "budget", 0),
+    let (mut candidates, termination, failed, first_failure) = match refined {
+        Some(r) => (r.optima, r.termination, r.failed, r.first_failure),
+        None => (Vec::new(), "budget", 0, None),
     };
     candidates.extend(transferred.iter().cloned());
     let d_min = cheap.d_min;
     let local_optima = separated(candidates, d_min);
     let cpu_s = costs.iter().map(|c| c.cpu_s).sum();
     let best = local_optima.first().cloned().unwrap_or(start);
+    // The baseline is the incumbent: nothing worse is reported as the optimum.
+    let space = plan.space();
+    let ones = space.baseline().ratios();
+    let improved = best.objective < base || !space.contains(&ones);
+    let best = if improved {
+        best
+    } else {
+        DesignResult {
+            design: None,
+            ratios: ones,
+            objective: base,
+            improvement_percent: 0.0,
+        }
+    };
     Ok(FidelityReport {
         result: OptimizeReport {
             model: 1,
             baseline_objective: base,
             global: best,
+            improved,
             local_optima,
             evaluations: cheap.evaluations + model1,
             termination,
             failed_evaluations: cheap.failed_evaluations + failed,
+            first_failure: cheap.first_failure.clone().or(first_failure),
             seed: o.seed,
             d_min,
         },
-        strategy: "multi-fidelity",
-        objective: o.objective.name(),
-        via: o.via.number(),
-        cheap_budget: o.cheap_budget,
-        budget: o.budget,
-        evaluations_per_model: vec![
-            ModelEvaluations {
-                model: o.via.number(),
-                evaluations: cheap.evaluations,
-            },
-            ModelEvaluations {
-                model: 1,
-                evaluations: model1,
-            },
-        ],
-        stages: costs,
-        cpu_s,
-        cheap_global: cheap.global,
-        transferred,
+        run: FidelityRun {
+            strategy: "multi-fidelity",
+            objective: o.objective.name(),
+            via: o.via.number(),
+            cheap_budget: o.cheap_budget,
+            budget: o.budget,
+            evaluations_per_model: vec![
+                ModelEvaluations {
+                    model: o.via.number(),
+                    evaluations: cheap.evaluations,
+                },
+                ModelEvaluations {
+                    model: 1,
+                    evaluations: model1,
+                },
+            ],
+            stages: costs,
+            cpu_s,
+            cheap_global: cheap.global,
+            transferred,
+        },
     })
 }
 
@@ -315,7 +349,7 @@ fn separated(mut candidates: Vec<DesignResult>, d_min: f64) -> Vec<DesignResult>
                 .sum();
             d2.sqrt() >= d_min
         });
-        if far && kept.len() < crate::dts_driver::HOST_OPTIMA_CAPACITY {
+        if far && kept.len() < crate::search::HOST_OPTIMA_CAPACITY {
             kept.push(c);
         }
     }
@@ -328,65 +362,57 @@ struct Refined {
     evaluations: u64,
     termination: &'static str,
     failed: u64,
+    first_failure: Option<String>,
 }
 
-/// Stage 3: DTS in model No. 1 from `start` over its small box, `budget`
-/// evaluations; `done` model-No.-1 evaluations were made before (for `bar`).
-#[allow(clippy::too_many_arguments)]
+/// Stage 3: DTS in model No. 1's `plan` from `start` over its small box,
+/// `budget` evaluations; `done` model-No.-1 evaluations were made before (for
+/// `bar`).
 fn refine(
-    cfg: &Config,
+    plan: &Plan,
     o: &FidelityOptions,
-    space: &DesignSpace,
     start: &DesignResult,
     budget: u64,
-    base: f64,
     done: u64,
     bar: &Bar,
 ) -> Result<Refined, HemoptError> {
-    with_dimension!(
-        space.len(),
-        refine_in(cfg, o, space, start, budget, base, done, bar)
-    )
-}
-
-#[allow(clippy::too_many_arguments)]
-fn refine_in<const N: usize>(
-    cfg: &Config,
-    o: &FidelityOptions,
-    space: &DesignSpace,
-    start: &DesignResult,
-    budget: u64,
-    base: f64,
-    done: u64,
-    bar: &Bar,
-) -> Result<Refined, HemoptError> {
+    let space = plan.space();
+    let base = plan.baseline_value();
     let (lo, hi) = (space.lower(), space.upper());
-    let at = |v: &[f64], i: usize| v.get(i).copied().unwrap_or(f64::NAN);
-    let x0: [f64; N] = std::array::from_fn(|i| at(&start.ratios, i));
-    let half: [f64; N] = std::array::from_fn(|i| REFINE_RADIUS * (at(&hi, i) - at(&lo, i)));
-    let lower: [f64; N] = std::array::from_fn(|i| (x0[i] - half[i]).max(at(&lo, i)));
-    let upper: [f64; N] = std::array::from_fn(|i| (x0[i] + half[i]).min(at(&hi, i)));
-    let mut opts = DriverOptions::for_dimension(N);
-    opts.config.budget = budget;
-    opts.config.main_iterations = 1;
-    opts.config.inner_iterations = REFINE_EXPLORATION_STEPS;
-    opts.config.intensification_starts = 0;
-    let f = |x: &[f64; N]| -> Result<f64, HemoptError> {
-        let d = space.point("design", x)?;
-        o.objective.evaluate(cfg, ModelKind::Full, &d)
+    let mut lower = Vec::with_capacity(lo.len());
+    let mut upper = Vec::with_capacity(lo.len());
+    for ((&x0, &l), &h) in start.ratios.iter().zip(&lo).zip(&hi) {
+        let half = REFINE_RADIUS * (h - l);
+        lower.push((x0 - half).max(l));
+        upper.push((x0 + half).min(h));
+    }
+    let f = |x: &[f64]| plan.value_at(x);
+    let problem = Problem {
+        lower,
+        upper,
+        objective: &f,
     };
-    let out = minimize_fallible_from(f, lower, upper, x0, &opts, o.seed, |k, _, j| {
+    let mut options = SearchOptions::new(budget, o.seed);
+    options.start = Some(start.ratios.clone());
+    options.strategy = Strategy::Refine {
+        exploration_steps: REFINE_EXPLORATION_STEPS,
+    };
+    let out = search(&problem, &options, &mut |k, _, j| {
         bar.evaluated(done + k, j)
     })?;
-    let result = |x: [f64; N], j: f64| DesignResult {
+    let result = |x: &[f64], j: f64| DesignResult {
+        design: None,
         ratios: x.to_vec(),
         objective: j,
         improvement_percent: o.objective.improvement_percent(base, j),
     };
     Ok(Refined {
-        optima: out.local_optima.iter().map(|p| result(p.x, p.f)).collect(),
+        optima: out.local_optima.iter().map(|p| result(&p.x, p.f)).collect(),
         evaluations: out.evaluations,
         termination: out.termination.as_str(),
-        failed: out.non_finite,
+        failed: out.failed,
+        first_failure: out
+            .first_failure
+            .map(|(k, e)| format!("evaluation {k}: {e}")),
     })
 }

@@ -100,8 +100,10 @@ pub struct PowertrainConfig {
     /// Engine mass (kg). Source: NVHteam `Hydraulic/InputParameters.m` (baseline §3.1).
     pub mass_kg: f64,
     /// Inertia tensor about the engine CG, NVHteam frame (kg·m²). Source: §3.1.
+    #[serde(deserialize_with = "crate::config::exact::matrix")]
     pub inertia_kg_m2: [[f64; 3]; 3],
     /// The three mounts.
+    #[serde(deserialize_with = "crate::config::exact::array")]
     pub mounts: [MountConfig; 3],
 }
 
@@ -120,10 +122,13 @@ pub struct MountConfig {
     #[serde(default)]
     pub name: String,
     /// Mount point relative to the engine CG, NVHteam frame (m).
+    #[serde(deserialize_with = "crate::config::exact::array")]
     pub position_m: [f64; 3],
     /// Rubber stiffness along NVHteam x, y, z (N/m); scaled by the design ratio K_r.
+    #[serde(deserialize_with = "crate::config::exact::array")]
     pub stiffness_n_per_m: [f64; 3],
     /// Rubber damping along NVHteam x, y, z (N·s/m).
+    #[serde(deserialize_with = "crate::config::exact::array")]
     pub damping_n_s_per_m: [f64; 3],
     /// Angle α of the mount axis to the paper's y axis (longitudinal) in the
     /// paper's x–y (vertical–longitudinal) plane (deg); 90 = vertical. Estimate.
@@ -190,6 +195,16 @@ impl MountConfig {
 /// shared `[hem]` values nor a mount's own `hem` may set them there.
 pub const VEHICLE_RUBBER_KEYS: [&str; 2] = ["k_r", "c_r"];
 
+/// What a ratio on a rubber key scales in models No. 1 and 2 (none for the
+/// other keys).
+pub fn rubber_meaning(key: &str) -> Option<&'static str> {
+    match key {
+        "k_r" => Some("each mount's rubber stiffness"),
+        "c_r" => Some("each mount's rubber damping"),
+        _ => None,
+    }
+}
+
 impl Default for PowertrainConfig {
     /// Baseline §3.1 (NVHteam HEM study set) with three HEMs: rubber of mount 1 from
     /// §1.1, of mounts 2 and 3 from §1.7, damping by the recommended
@@ -247,8 +262,10 @@ pub struct BodyConfig {
     pub pitch_inertia_kg_m2: f64,
     /// Engine CG relative to the body CG, NVHteam frame (m). Source: §2.1 (the code's
     /// signs; the lateral sign is doubtful, §6).
+    #[serde(deserialize_with = "crate::config::exact::array")]
     pub engine_cg_m: [f64; 3],
     /// Driver-seat point relative to the body CG, NVHteam frame (m). Estimate (§2.3).
+    #[serde(deserialize_with = "crate::config::exact::array")]
     pub seat_m: [f64; 3],
 }
 

@@ -1,0 +1,370 @@
+//! The work of a run, estimated before it starts from what it will run: each
+//! plan's scenarios (`crate::plan`), the number of its evaluations, the
+//! dynamic-stiffness points of a sweep or a fit. The command line refuses a run
+//! beyond its ceiling (`cli::limit`).
+//!
+//! Work is counted in integrator steps and converted to CPU time with the cost
+//! of one step of each model, measured on the reference machine (the 2-core CI
+//! machine, release build). The steps of one run are integrated over its
+//! scenario: at each time the larger of
+//!
+//! - the sample rate (each sample ends a step),
+//! - `1 / h_max` (adaptive methods) or `1 / rk4_step_s` (RK4),
+//! - the rate the tolerance asks for: a measured rate at `rtol = 1e-4` that grows
+//!   with the engine speed driving the model and with the road under it, scaled
+//!   by `(1e-4 / rtol)^(1/3)` (the error estimate of the Rosenbrock methods is of
+//!   order 3); for the explicit Dormand–Prince, the stability limit of the stiff
+//!   fluid states.
+//!
+//! The runs of the studies and searches (`studies.rs`) are the plans' own
+//! scenarios counted as the studies run them. Each command records the estimate
+//! beside the CPU time it took (`"work": {"estimated_cpu_s", "cpu_s"}`);
+//! `docs/performance.md` tabulates the two.
+
+use serde::Serialize;
+
+use crate::config::{Config, Method};
+use crate::error::num;
+use crate::models::ModelKind;
+use crate::scenario::Scenario;
+
+mod studies;
+
+pub use studies::*;
+
+/// A run's estimated and measured cost, as the commands record it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct WorkFigures {
+    /// The estimate the run was admitted with (CPU seconds).
+    pub estimated_cpu_s: f64,
+    /// The process's CPU time it took (s).
+    pub cpu_s: f64,
+}
+
+/// A run's estimated work.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Work {
+    /// Integrator steps (or, for `dts-bench`, evaluations).
+    pub steps: f64,
+    /// CPU time on the reference machine (s).
+    pub cpu_seconds: f64,
+    /// What dominates it, and what to change, in the user's words.
+    pub what: String,
+    /// The unit of `steps`.
+    pub unit: &'static str,
+}
+
+impl Work {
+    /// No work.
+    pub fn none() -> Work {
+        Work {
+            steps: 0.0,
+            cpu_seconds: 0.0,
+            what: String::new(),
+            unit: "integrator steps",
+        }
+    }
+    /// `1.2e7 integrator steps, about 40 CPU-seconds`.
+    pub fn describe(&self) -> String {
+        format!(
+            "{} {}, about {}",
+            num(two_digits(self.steps)),
+            self.unit,
+            cpu_time(self.cpu_seconds)
+        )
+    }
+    /// This work `n` times.
+    pub fn times(mut self, n: f64) -> Work {
+        self.steps *= n;
+        self.cpu_seconds *= n;
+        self
+    }
+    /// This work and `other`; `other`'s description is kept when it dominates.
+    pub fn plus(mut self, other: Work) -> Work {
+        if other.cpu_seconds > self.cpu_seconds {
+            self.what = other.what;
+        }
+        self.steps += other.steps;
+        self.cpu_seconds += other.cpu_seconds;
+        self
+    }
+}
+
+/// `x` rounded to two significant digits.
+pub(crate) fn two_digits(x: f64) -> f64 {
+    format!("{x:.1e}").parse().unwrap_or(x)
+}
+
+/// `x` rounded up to two significant digits.
+pub(crate) fn round_up(x: f64) -> f64 {
+    if !(x.is_finite() && x > 0.0) {
+        return x;
+    }
+    let scale = 10f64.powf(x.log10().floor() - 1.0);
+    two_digits((x / scale).ceil() * scale)
+}
+
+/// A count as a whole number (`1000001`), or as [`num`] when it is beyond.
+pub fn int(n: f64) -> String {
+    if n.is_finite() && n.abs() < 1e15 {
+        format!("{}", n.round() as i64)
+    } else {
+        num(n)
+    }
+}
+
+pub(crate) fn cpu_time(s: f64) -> String {
+    if !s.is_finite() {
+        "forever".to_string()
+    } else if s < 120.0 {
+        format!("{} CPU-seconds", num(two_digits(s)))
+    } else if s < 7200.0 {
+        format!(
+            "{} CPU-minutes",
+            crate::error::bound((s / 6.0).round() / 10.0)
+        )
+    } else {
+        format!("{} CPU-hours", num(two_digits(s / 3600.0)))
+    }
+}
+
+/// Integrator steps per simulated second of each model, Rosenbrock 2(3) at
+/// `rtol = atol_frac = 1e-4` and the default mount, as a function of what the
+/// run excites: `base + per_krpm · rpm/1000` with eq. (11) driving the engine at
+/// `rpm`, plus `road` with model No. 1's tyres (or models No. 2 and No. 3's
+/// base) on the road. Measured on the reference machine
+/// (`cargo run --release -p hemopt --example work_calibration`,
+/// `docs/performance.md`), models No. 1, 2, 3.
+const ROSENBROCK_RATE: [[f64; 3]; 3] = [
+    // base, per_krpm, road
+    [1_000.0, 2_100.0, 1_000.0],
+    [1_000.0, 2_200.0, 1_000.0],
+    [800.0, 1_800.0, 500.0],
+];
+
+/// Steps per simulated second of Dormand–Prince 5(4), limited by the
+/// stability of the stiff fluid states rather than by the tolerance (measured
+/// as [`ROSENBROCK_RATE`]), models No. 1, 2, 3.
+const DOPRI_RATE: [f64; 3] = [129_000.0, 136_000.0, 62_000.0];
+
+/// CPU seconds per integrator step, models No. 1, 2, 3, for Rosenbrock 2(3),
+/// Rodas4, Dormand–Prince 5(4) and RK4 (measured as [`ROSENBROCK_RATE`]).
+const STEP_COST: [[f64; 3]; 4] = [
+    [16.1e-6, 13.5e-6, 4.4e-6],
+    [16.1e-6, 13.5e-6, 4.4e-6],
+    [8.2e-6, 7.5e-6, 1.7e-6],
+    [5.0e-6, 3.9e-6, 1.1e-6],
+];
+
+fn model_index(kind: ModelKind) -> usize {
+    match kind {
+        ModelKind::Full => 0,
+        ModelKind::Powertrain => 1,
+        ModelKind::Single => 2,
+    }
+}
+
+/// Pieces of a run over which its step rate is taken as constant.
+const PIECES: usize = 64;
+
+/// Integrator steps of one run of model `kind` under `scenario`, and what sets
+/// their number, in the configuration's words.
+pub fn run_steps(cfg: &Config, kind: ModelKind, scenario: &Scenario) -> (f64, String) {
+    let ic = &cfg.integrator;
+    let fs = scenario.window().sample_rate_hz();
+    let t_end = scenario.seconds();
+    let k = model_index(kind);
+    match ic.method {
+        Method::Rk4 => {
+            // Each sample interval is cut into whole steps of at most rk4_step_s.
+            let per_sample = (1.0 / (fs * ic.rk4_step_s)).ceil().max(1.0);
+            let why = if per_sample > 1.0 {
+                format!("integrator.rk4_step_s = {} s", num(ic.rk4_step_s))
+            } else {
+                format!(
+                    "a step per sample at objective.sample_rate_hz = {}",
+                    num(fs)
+                )
+            };
+            return (fs * per_sample * t_end, why);
+        }
+        Method::Dopri5 => {
+            let rate = DOPRI_RATE.get(k).copied().unwrap_or(f64::INFINITY);
+            return (
+                rate.max(fs) * t_end,
+                "the stability limit of the explicit integrator.method = \"dopri5\" on the stiff fluid states".into(),
+            );
+        }
+        Method::Rosenbrock23 | Method::Rodas4 => {}
+    }
+    let [base, per_krpm, road] = ROSENBROCK_RATE
+        .get(k)
+        .copied()
+        .unwrap_or([f64::INFINITY; 3]);
+    // The error is weighed against atol + rtol·|y|: the looser of the two sets
+    // the step (the error estimate of both Rosenbrock methods is of order 3).
+    let tol_scale = (1e-4 / ic.rtol.max(ic.atol_frac)).powf(1.0 / 3.0);
+    let on_road = if scenario.road().is_some() { road } else { 0.0 };
+    let h_rate = 1.0 / ic.h_max_s;
+    let dt = t_end / PIECES as f64;
+    let (mut steps, mut by_tol, mut by_h) = (0.0, 0.0, 0.0);
+    for i in 0..PIECES {
+        let t = (i as f64 + 0.5) * dt;
+        let rpm = if scenario.engine_on() {
+            scenario.profile().rpm(t)
+        } else {
+            0.0
+        };
+        let tol_rate = (base + per_krpm * rpm / 1000.0 + on_road) * tol_scale;
+        let rate = tol_rate.max(fs).max(h_rate);
+        if rate == tol_rate {
+            by_tol += dt;
+        } else if rate == h_rate {
+            by_h += dt;
+        }
+        steps += rate * dt;
+    }
+    let why = if by_tol >= by_h && by_tol >= 0.5 * t_end {
+        format!(
+            "the accuracy asked by integrator.rtol = {} and integrator.atol_frac = {}",
+            num(ic.rtol),
+            num(ic.atol_frac)
+        )
+    } else if by_h >= 0.5 * t_end {
+        format!("integrator.h_max_s = {} s", num(ic.h_max_s))
+    } else {
+        format!(
+            "a step per sample at objective.sample_rate_hz = {}",
+            num(fs)
+        )
+    };
+    (steps, why)
+}
+
+/// `n` things, with the plural when `n` is not one.
+fn plural(n: f64, one: &str, many: &str) -> String {
+    format!("{} {}", int(n), if n == 1.0 { one } else { many })
+}
+
+/// CPU seconds of one step of model `kind` under `cfg`'s method.
+pub fn step_cost(cfg: &Config, kind: ModelKind) -> f64 {
+    let row = match cfg.integrator.method {
+        Method::Rosenbrock23 => 0,
+        Method::Rodas4 => 1,
+        Method::Dopri5 => 2,
+        Method::Rk4 => 3,
+    };
+    STEP_COST
+        .get(row)
+        .and_then(|r| r.get(model_index(kind)))
+        .copied()
+        .unwrap_or(f64::INFINITY)
+}
+
+/// `n` runs of model `kind` under `scenario`.
+pub fn scenario_runs(cfg: &Config, kind: ModelKind, scenario: &Scenario, n: f64) -> Work {
+    let (steps, why) = run_steps(cfg, kind, scenario);
+    let seconds = scenario.seconds();
+    Work {
+        steps: steps * n,
+        cpu_seconds: steps * n * step_cost(cfg, kind),
+        what: format!(
+            "{} of {} s of model No. {} ({}) at about {} steps per simulated second ({why}); shorten the runs (run_up.t_ramp_s, [idle], [road]), lower the budget, or loosen that setting",
+            plural(n, "run", "runs"),
+            num(two_digits(seconds)),
+            kind.number(),
+            scenario.name(),
+            num(two_digits(steps / seconds.max(f64::MIN_POSITIVE))),
+        ),
+        unit: "integrator steps",
+    }
+}
+
+/// The runs of model `kind`, each a scenario with how many times it is run.
+pub fn runs(cfg: &Config, kind: ModelKind, runs: &[(&Scenario, f64)]) -> Work {
+    runs.iter()
+        .map(|(s, n)| scenario_runs(cfg, kind, s, *n))
+        .reduce(Work::plus)
+        .unwrap_or_else(Work::none)
+}
+
+/// Measured cost of one dynamic-stiffness cycle (64 samples, Rosenbrock 2(3)
+/// at rtol 1e-6 on the mount alone): CPU seconds (`dynstiff --amplitude-mm 1`,
+/// 715 cycles in 4.2 s).
+const DYNSTIFF_CYCLE_COST: f64 = 6e-3;
+
+/// A dynamic-stiffness sweep of `points` frequencies, each at most
+/// `max_cycles` cycles.
+pub fn dynstiff(points: u64, s: &crate::dynstiff::DynStiffSettings) -> Work {
+    let cycles = points as f64 * s.max_cycles as f64;
+    Work {
+        steps: cycles,
+        cpu_seconds: cycles * DYNSTIFF_CYCLE_COST,
+        what: format!(
+            "{} frequencies of up to {} cycles each; lower --points",
+            int(points as f64),
+            s.max_cycles
+        ),
+        unit: "mount cycles",
+    }
+}
+
+/// Measured cost of one DTS evaluation of a test function in `dim` variables,
+/// the search's own work included (CPU seconds; `rosenbrock10`, 20 runs of
+/// 50 000 evaluations in 1.2 s).
+fn dts_evaluation_cost(dim: usize) -> f64 {
+    1.1e-7 * (1.0 + dim as f64)
+}
+
+/// Cycles of one point of a fit's evaluation after the first: it starts from
+/// the periodic state of nearly the same mount (measured: 4.8 CPU-ms per point
+/// and evaluation on average, `docs/fit.md`, less than one cycle of
+/// [`DYNSTIFF_CYCLE_COST`]; 8 leaves room).
+const FIT_WARM_CYCLES: f64 = 8.0;
+
+/// A fit of `parameters` to `points` measured points from `starts` starts of
+/// at most `iterations` Jacobians each: every start's first evaluation from
+/// rest (each point up to its cycle limit), then `parameters + 1`
+/// evaluations per iteration, each point from the last periodic state.
+pub fn fit(
+    points: usize,
+    parameters: usize,
+    starts: usize,
+    iterations: usize,
+    s: &crate::dynstiff::DynStiffSettings,
+) -> Work {
+    let (p, n) = (points as f64, parameters as f64);
+    let per_start =
+        p * s.max_cycles as f64 + (iterations as f64 * (n + 1.0) + n) * p * FIT_WARM_CYCLES;
+    let cycles = starts as f64 * per_start;
+    Work {
+        steps: cycles,
+        cpu_seconds: cycles * DYNSTIFF_CYCLE_COST,
+        what: format!(
+            "{} starts of up to {} iterations over {} points for {} parameters; lower --starts, give fewer points or fewer --params",
+            int(starts as f64),
+            int(iterations as f64),
+            int(p),
+            int(n)
+        ),
+        unit: "mount cycles",
+    }
+}
+
+/// `runs` DTS runs of at most `budget` evaluations (default: the DTS budget).
+pub fn dts_bench(runs: u64, budget: Option<u64>, dim: usize) -> Work {
+    let per_run = budget
+        .unwrap_or_else(|| hemopt_core::dts::DtsConfig::<f64>::for_dimension(dim).budget)
+        as f64;
+    let evaluations = runs as f64 * per_run;
+    Work {
+        steps: evaluations,
+        cpu_seconds: evaluations * dts_evaluation_cost(dim),
+        what: format!(
+            "{} runs of up to {} evaluations; lower --runs or --budget",
+            int(runs as f64),
+            int(per_run)
+        ),
+        unit: "evaluations",
+    }
+}

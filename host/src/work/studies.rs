@@ -1,0 +1,176 @@
+//! The work of the runs made of objective evaluations, counted from the
+//! scenarios their plans run (`crate::plan::PlanRuns`): one design against the
+//! baseline, a time series, a search, the multi-fidelity strategy and its
+//! study, the duty study, the parameter study and `reproduce`.
+
+use super::{runs, scenario_runs, Work};
+use crate::config::Config;
+use crate::error::HemoptError;
+use crate::models::{ModelKind, MODELS};
+use crate::plan::{ObjectiveKind, PlanRuns};
+use crate::scenario::{Duty, Scenario};
+use crate::study::duty::DutySettings;
+use crate::study::fidelity::FidelityOptions;
+use crate::study::optimization::OptimizeOptions;
+
+/// One evaluation of `objective` in `kind` under `cfg`, and its plan's
+/// references: the baseline's runs, and on the road, for models No. 2 and
+/// No. 3, model No. 1's body recorded there.
+pub fn plan(
+    cfg: &Config,
+    kind: ModelKind,
+    objective: ObjectiveKind,
+) -> Result<(Work, Work), HemoptError> {
+    let r = PlanRuns::new(cfg, objective)?;
+    let one: Vec<(&Scenario, f64)> = r.per_evaluation().into_iter().map(|s| (s, 1.0)).collect();
+    let each = runs(cfg, kind, &one);
+    let mut refs = each.clone();
+    if let (Some((_, road)), true) = (&r.low, kind.feels_road_through_base()) {
+        refs = refs.plus(scenario_runs(cfg, ModelKind::Full, road, 1.0));
+    }
+    Ok((each, refs))
+}
+
+/// `n` evaluations of `objective` in `kind` with their plan's references.
+pub fn evaluations(
+    cfg: &Config,
+    kind: ModelKind,
+    objective: ObjectiveKind,
+    n: f64,
+) -> Result<Work, HemoptError> {
+    let (each, refs) = plan(cfg, kind, objective)?;
+    Ok(refs.plus(each.times(n)))
+}
+
+/// `hemopt objective`: the design and the baseline (once when they are the
+/// same) under `duty` in `kind`, and model No. 1's body on the road for models
+/// No. 2 and No. 3.
+pub fn assessment(
+    cfg: &Config,
+    kind: ModelKind,
+    duty: Duty,
+    same: bool,
+) -> Result<Work, HemoptError> {
+    let s = Scenario::new(cfg, duty)?;
+    let w = scenario_runs(cfg, kind, &s, if same { 1.0 } else { 2.0 });
+    Ok(if s.road().is_some() && kind.feels_road_through_base() {
+        w.plus(scenario_runs(cfg, ModelKind::Full, &s, 1.0))
+    } else {
+        w
+    })
+}
+
+/// `hemopt simulate`: one run of `kind` under `scenario` (and model No. 1's
+/// body on the road for models No. 2 and No. 3).
+pub fn series(cfg: &Config, kind: ModelKind, scenario: &Scenario) -> Work {
+    let w = scenario_runs(cfg, kind, scenario, 1.0);
+    if scenario.road().is_some() && kind.feels_road_through_base() {
+        w.plus(scenario_runs(cfg, ModelKind::Full, scenario, 1.0))
+    } else {
+        w
+    }
+}
+
+/// `hemopt optimize`.
+pub fn optimization(cfg: &Config, o: &OptimizeOptions) -> Result<Work, HemoptError> {
+    match o.via {
+        None => evaluations(cfg, o.kind, o.objective, o.budget as f64),
+        Some(via) => {
+            let mut f = FidelityOptions::new(cfg, via, o.seed);
+            f.budget = o.budget;
+            f.objective = o.objective;
+            multi_fidelity(cfg, &f)
+        }
+    }
+}
+
+/// A multi-fidelity run: the cheap search and model No. 1's budget, each with
+/// its plan's references.
+pub fn multi_fidelity(cfg: &Config, o: &FidelityOptions) -> Result<Work, HemoptError> {
+    Ok(
+        evaluations(cfg, o.via, o.objective, o.cheap_budget as f64)?.plus(evaluations(
+            cfg,
+            ModelKind::Full,
+            o.objective,
+            o.budget as f64,
+        )?),
+    )
+}
+
+/// `hemopt study fidelity` under `cfg` (already `--quick` where asked) over
+/// `seeds` seeds on `objective`: the three plans once, then per seed plain DTS
+/// in model No. 1 and each cheap search with its transfer and refinement.
+pub fn fidelity_study(
+    cfg: &Config,
+    seeds: u64,
+    objective: ObjectiveKind,
+) -> Result<Work, HemoptError> {
+    let b = cfg.reproduce.budget as f64;
+    let mut refs = Work::none();
+    let mut per_seed = Work::none();
+    for kind in MODELS {
+        let (each, r) = plan(cfg, kind, objective)?;
+        refs = refs.plus(r);
+        // Plain DTS and two refinements in model No. 1; one search each in the
+        // cheap models.
+        let n = match kind {
+            ModelKind::Full => b + 2.0 * crate::study::fidelity::default_budget(cfg) as f64,
+            ModelKind::Powertrain | ModelKind::Single => b,
+        };
+        per_seed = per_seed.plus(each.times(n));
+    }
+    Ok(refs.plus(per_seed.times(seeds as f64)))
+}
+
+/// `hemopt study duty` under `cfg` (already `--quick` where asked): model
+/// No. 1's searches at every level (and the paper's problems where the levels
+/// lack one), then models No. 2 and No. 3 on the two problems, each with its
+/// plan's references.
+pub fn duty_study(cfg: &Config, s: &DutySettings) -> Result<Work, HemoptError> {
+    let problems = crate::study::duty_models::PROBLEMS.len() as f64;
+    let b = s.budget as f64;
+    let mut w = evaluations(
+        cfg,
+        ModelKind::Full,
+        ObjectiveKind::TwoDuty,
+        s.levels.len() as f64 * b,
+    )?;
+    for kind in [ModelKind::Powertrain, ModelKind::Single] {
+        w = w.plus(evaluations(
+            cfg,
+            kind,
+            ObjectiveKind::TwoDuty,
+            problems * b,
+        )?);
+    }
+    Ok(w)
+}
+
+/// The parameter study of Fig. 3 under `cfg` (already `--quick` where asked):
+/// every (parameter, factor) and the baseline at every speed, each run at
+/// constant speed up to `steady_t_max_s` (and at least one revolution).
+pub fn parameter_study(cfg: &Config) -> Result<Work, HemoptError> {
+    let settings = crate::reproduce::study_settings(cfg);
+    let variants = 1.0 + 2.0 * settings.parameters.len() as f64;
+    let mut w = Work::none();
+    for &rpm in &settings.rpms {
+        let p = hemopt_core::excitation::SpeedProfile::constant(rpm)?;
+        let s = Scenario::driven(cfg, p, settings.steady.t_max.max(60.0 / rpm))?;
+        w = w.plus(scenario_runs(cfg, ModelKind::Full, &s, variants));
+    }
+    Ok(w)
+}
+
+/// A whole reproduction under `cfg` (already `--quick` where asked): the
+/// parameter study, the three searches with their references, the transfer of
+/// models No. 2 and No. 3's designs into model No. 1, and Fig. 4's four run-ups.
+pub fn reproduce(cfg: &Config) -> Result<Work, HemoptError> {
+    let b = cfg.reproduce.budget as f64;
+    let transfers = 2.0 * (1.0 + cfg.reproduce.local_points as f64);
+    let mut w = parameter_study(cfg)?;
+    for kind in MODELS {
+        w = w.plus(evaluations(cfg, kind, ObjectiveKind::Paper, b)?);
+    }
+    let (each, _) = plan(cfg, ModelKind::Full, ObjectiveKind::Paper)?;
+    Ok(w.plus(each.times(transfers + 4.0)))
+}
