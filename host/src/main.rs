@@ -1,6 +1,8 @@
 //! The `hemopt` binary: parse the command line, run it, report one line on
 //! failure with the exit status of [`hemopt::error`]: 0 done, 1 a failed
-//! computation or write, 2 bad input, 141 standard output closed.
+//! computation or write, 2 bad input, 141 standard output closed, 128 + the
+//! signal for a run ended by one ([`hemopt::output::cleanup`]). Before anything
+//! else, rayon's pool is capped ([`hemopt::cli::args::thread_cap`]).
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -14,6 +16,7 @@ const GROUPS: [&str; 1] = ["study"];
 
 fn main() {
     install_panic_hook();
+    cap_threads();
     hemopt::output::cleanup::watch_signals();
     let args: Vec<String> = std::env::args_os()
         .skip(1)
@@ -33,6 +36,22 @@ fn main() {
         Err(e) => {
             note(&e.to_string());
             std::process::exit(e.exit_code());
+        }
+    }
+}
+
+/// Build rayon's pool with at most [`hemopt::cli::args::THREADS_PER_CORE`]
+/// threads per core, saying so when `RAYON_NUM_THREADS` asked for more.
+fn cap_threads() {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let asked = std::env::var("RAYON_NUM_THREADS").ok();
+    if let Some((n, why)) = hemopt::cli::args::thread_cap(asked.as_deref(), cores) {
+        if rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+            .is_ok()
+        {
+            note(&why);
         }
     }
 }

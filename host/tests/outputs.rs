@@ -1,12 +1,18 @@
 //! Nothing breaks, nothing is lost: the command line against a closed or full
 //! standard output, a full disk, interruption, a second run into the same
-//! output, and the umask; published folders and their manifest.
+//! output, and the umask; published folders and their manifest; what an
+//! output may replace (`replace`); what killed runs leave and the next run
+//! takes away, the signals, the thread count and endless inputs (`recovery`).
 //!
 //! Each test states what is left on disk; `docs/reliability.md` tabulates them.
 
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 mod common;
+#[path = "outputs/recovery.rs"]
+mod recovery;
+#[path = "outputs/replace.rs"]
+mod replace;
 
 use std::os::unix::fs::PermissionsExt;
 use std::path::Path;
@@ -188,7 +194,14 @@ fn an_interrupted_run_removes_its_staging_and_keeps_the_earlier_set() {
     write(&dir.path().join("res"), "notes.txt", "mine\n");
     let before = snapshot(dir.path());
     assert!(before.contains_key(Path::new("res/manifest.json")));
-    for (sig, code) in [("INT", 130), ("TERM", 143), ("HUP", 129)] {
+    for (sig, code) in [
+        ("INT", 130),
+        ("TERM", 143),
+        ("HUP", 129),
+        ("QUIT", 131),
+        ("USR1", 138),
+        ("ALRM", 142),
+    ] {
         let mut child = spawn(
             dir.path(),
             &[
@@ -309,7 +322,11 @@ fn a_second_run_into_the_same_output_is_refused_while_the_first_runs() {
         Some(143)
     );
     let left = names(&snapshot(dir.path()));
-    assert_eq!(left, ["long.toml", "s.csv"], "left behind");
+    assert_eq!(
+        left,
+        [".hemopt-files.json", "long.toml", "s.csv"],
+        "left behind"
+    );
 }
 
 #[test]
@@ -346,19 +363,32 @@ fn a_published_folder_lists_its_complete_set_and_leaves_other_files_alone() {
     std::fs::create_dir(&res).unwrap();
     write(&res, "notes.txt", "mine\n");
     write(&res, "fig3.csv", "stale\n");
-    for _ in 0..2 {
-        let out = hemopt(
-            dir.path(),
-            &[
-                "--config",
-                "short.toml",
-                "study",
-                "params",
-                "--quick",
-                "--out",
-                "res",
-            ],
-        );
+    let args = [
+        "--config",
+        "short.toml",
+        "study",
+        "params",
+        "--quick",
+        "--out",
+        "res",
+    ];
+    // A fig3.csv hemopt did not write is the user's: refused before any work.
+    let before = snapshot(dir.path());
+    let out = hemopt(dir.path(), &args);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    let line = one_line(&stderr(&out)).to_string();
+    assert!(
+        line.contains("--out") && line.contains("res/fig3.csv") && line.contains("--force"),
+        "{line}"
+    );
+    assert_eq!(snapshot(dir.path()), before);
+    // Replaced when asked, then hemopt's: a second run needs no --force.
+    for force in [true, false] {
+        let mut a = args.to_vec();
+        if force {
+            a.push("--force");
+        }
+        let out = hemopt(dir.path(), &a);
         assert!(out.status.success(), "{}", stderr(&out));
         let m: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(res.join("manifest.json")).unwrap())
@@ -382,8 +412,10 @@ fn a_published_folder_lists_its_complete_set_and_leaves_other_files_alone() {
             "stale\n"
         );
     }
-    // Nothing of the runs is left beside the folder.
+    // Nothing of the runs is left beside the folder; in it, the record of the
+    // files hemopt wrote.
     assert_eq!(names(&snapshot(dir.path())).len(), snapshot(&res).len() + 2);
+    assert!(res.join(".hemopt-files.json").is_file());
 }
 
 #[test]

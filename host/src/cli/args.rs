@@ -1,5 +1,6 @@
-//! Values of the command line: range checks whose messages name the option and
-//! say what is allowed, with numbers written as a person writes them.
+//! Values of the command line (and of the environment it runs in): range
+//! checks whose messages name the option and say what is allowed, with numbers
+//! written as a person writes them.
 
 use crate::error::{bound, num, HemoptError};
 use crate::models::ModelKind;
@@ -86,4 +87,46 @@ pub fn file_name(p: &std::path::Path) -> String {
         .and_then(|n| n.to_str())
         .unwrap_or_default()
         .to_string()
+}
+
+/// The most threads rayon's pool gets per core: enough for any gain from
+/// more threads than cores, far from the thousands that spend a run's time
+/// starting and scheduling them.
+pub const THREADS_PER_CORE: usize = 4;
+
+/// The pool for `RAYON_NUM_THREADS` = `asked` on `cores` cores: `None` to
+/// leave it to rayon (unset, not a number, or within the cap), else the capped
+/// size and the note that says so.
+pub fn thread_cap(asked: Option<&str>, cores: usize) -> Option<(usize, String)> {
+    let n: usize = asked?.trim().parse().ok()?;
+    let cores = cores.max(1);
+    let cap = THREADS_PER_CORE * cores;
+    (n > cap).then(|| {
+        (
+            cap,
+            format!(
+                "RAYON_NUM_THREADS={n} is more than {THREADS_PER_CORE} threads per core ({cores} cores here): using {cap}"
+            ),
+        )
+    })
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_thread_count_beyond_four_per_core_is_lowered_and_said() {
+        assert_eq!(thread_cap(None, 2), None);
+        assert_eq!(thread_cap(Some("8"), 2), None);
+        assert_eq!(thread_cap(Some("many"), 2), None);
+        let (n, why) = thread_cap(Some("10000"), 2).unwrap();
+        assert_eq!(n, 8);
+        assert_eq!(
+            why,
+            "RAYON_NUM_THREADS=10000 is more than 4 threads per core (2 cores here): using 8"
+        );
+        assert_eq!(thread_cap(Some("5"), 0).map(|c| c.0), Some(4));
+    }
 }

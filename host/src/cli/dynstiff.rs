@@ -11,7 +11,6 @@ use serde_json::json;
 use super::{args, work, Ctx};
 use crate::error::{bound, num, HemoptError};
 use crate::output::stdout::{emit, emit_json};
-use crate::output::Stage;
 
 /// `hemopt dynstiff`.
 #[derive(Debug, Args)]
@@ -68,7 +67,7 @@ pub fn run(ctx: &Ctx, a: &DynstiffArgs) -> Result<(), HemoptError> {
     let settings = crate::dynstiff::DynStiffSettings::default();
     ctx.admit(&work::dynstiff(points, &settings))?;
     // Both files are checked and locked before the sweep, and published together.
-    let mut stage = Stage::files("--out", &[&a.out, &csv_path])?;
+    let mut stage = ctx.outputs.files("--out", &[&a.out, &csv_path])?;
     let freqs = crate::dynstiff::log_frequencies(fmin, fmax, points as usize);
     let bar = ctx
         .progress()

@@ -11,7 +11,6 @@ use super::{args, work, Ctx};
 use crate::error::HemoptError;
 use crate::fit::{self, data, FitSettings, RIG_PARAMETERS};
 use crate::output::stdout::{emit, emit_json};
-use crate::output::Stage;
 
 /// `hemopt fit`.
 #[derive(Debug, Args)]
@@ -87,7 +86,10 @@ pub fn run(ctx: &Ctx, a: &FitArgs) -> Result<(), HemoptError> {
         &settings.dynstiff,
     ))?;
     let command = command_line(a, &settings);
-    let mut stage = Stage::folder("--out", &a.out, &command, &crate::report::fit::names())?;
+    let outputs = sources.iter().fold(ctx.outputs.clone(), |p, s| {
+        p.with_input(data::OPTION, &s.path)
+    });
+    let mut stage = outputs.folder("--out", &a.out, &command, &crate::report::fit::names())?;
     let t0 = std::time::Instant::now();
     let outcome = fit::fit(&base, &measured, &settings)?;
     let seconds = t0.elapsed().as_secs_f64();

@@ -13,7 +13,9 @@
 //!   in the user's terms (model, design, time, engine speed); a closed standard
 //!   output is exit status 141, quietly;
 //! - outputs are checked and locked before the work, staged beside their
-//!   destination and published whole at the end ([`crate::output`]);
+//!   destination and published whole at the end; an input, a file hemopt did
+//!   not write or a write-protected one is never replaced without `--force`
+//!   (an input not even then) ([`crate::output`]);
 //! - the work of a run is estimated before it starts and refused beyond
 //!   `--work-limit` ([`work`]).
 
@@ -64,6 +66,10 @@ pub struct Cli {
         allow_hyphen_values = true
     )]
     pub work_limit: Option<f64>,
+    /// Replace existing files hemopt did not write, and write-protected ones
+    /// (never an input of the run).
+    #[arg(long, global = true)]
+    pub force: bool,
     /// The command.
     #[command(subcommand)]
     pub command: Command,
@@ -103,6 +109,9 @@ pub struct Ctx {
     pub json: bool,
     /// The work ceiling.
     pub limit: work::WorkLimit,
+    /// What the run's outputs may replace (`--force`, the inputs); every
+    /// output is opened through it.
+    pub outputs: crate::output::Policy,
 }
 
 impl Ctx {
@@ -178,6 +187,10 @@ pub fn run(cli: Cli) -> Result<(), HemoptError> {
         cfg: load_config(path)?,
         json: cli.json,
         limit: work::WorkLimit::from_option(cli.work_limit)?,
+        outputs: match path {
+            Some(p) => crate::output::Policy::new(cli.force).with_input("--config", p),
+            None => crate::output::Policy::new(cli.force),
+        },
     };
     match cli.command {
         Command::Dynstiff(a) => dynstiff::run(&ctx, &a),

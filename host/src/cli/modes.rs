@@ -14,7 +14,6 @@ use super::Ctx;
 use crate::error::HemoptError;
 use crate::modes::damped::{damped_modes, DampedMode, Linearization};
 use crate::output::stdout::{emit, emit_json};
-use crate::output::Stage;
 
 /// Damped modes are listed up to this frequency in the text (Hz); `--json`
 /// has them all.
@@ -90,7 +89,7 @@ pub fn run(ctx: &Ctx, a: &ModesArgs) -> Result<(), HemoptError> {
                 "--campbell needs --out FILE.svg, the diagram's file",
             )
         })?;
-        let mut stage = Stage::files("--out", &[&out])?;
+        let mut stage = ctx.outputs.files("--out", &[&out])?;
         // Up to the second order at the top speed, within the objective's band.
         let f_max = (2.2 * rpm_min.max(rpm_max) / 60.0).min(cfg.objective.cutoff_hz.max(1.0));
         let svg = crate::report::campbell::svg(

@@ -10,13 +10,16 @@ use serde_json::json;
 use super::{args, work, Ctx};
 use crate::error::HemoptError;
 use crate::output::stdout::{emit, emit_json};
-use crate::output::Stage;
 
 /// `hemopt reproduce`.
 #[derive(Debug, Args)]
 pub struct ReproduceArgs {
     /// Output directory.
-    #[arg(long, default_value = "hemopt-out", allow_hyphen_values = true)]
+    #[arg(
+        long,
+        default_value = "hemopt-out/reproduce",
+        allow_hyphen_values = true
+    )]
     pub out: PathBuf,
     /// Coarser settings (shorter run-up, smaller budgets, coarser grids).
     #[arg(long)]
@@ -51,7 +54,7 @@ pub fn run(ctx: &Ctx, a: &ReproduceArgs) -> Result<(), HemoptError> {
         if a.quick { " --quick" } else { "" },
         opts.seed
     );
-    let mut stage = Stage::folder(
+    let mut stage = ctx.outputs.folder(
         "--out",
         &a.out,
         &command,

@@ -1,5 +1,5 @@
 //! `hemopt simulate`: a time series of one model into a CSV file, streamed row
-//! by row ([`RowSink`]) and published when complete.
+//! by row ([`RowSink`](crate::output::RowSink)) and published when complete.
 
 use clap::Args;
 use hemopt_core::excitation::SpeedProfile;
@@ -10,7 +10,6 @@ use super::{args, work, Ctx};
 use crate::error::{bound, design_context, num, HemoptError, SpeedAt};
 use crate::models;
 use crate::output::stdout::{emit, emit_json};
-use crate::output::RowSink;
 
 /// `hemopt simulate`.
 #[derive(Debug, Args)]
@@ -110,7 +109,7 @@ pub fn run(ctx: &Ctx, a: &SimulateArgs) -> Result<(), HemoptError> {
         "shorten the run or change that setting",
     );
     ctx.admit(&w)?;
-    let mut sink = RowSink::open("--out", &a.out)?;
+    let mut sink = ctx.outputs.rows("--out", &a.out)?;
     let fail = |e: HemoptError| {
         e.in_run(
             format!(
@@ -151,7 +150,7 @@ fn duty_series(
 ) -> Result<(), HemoptError> {
     let cfg = &ctx.cfg;
     let plan = super::duty::admitted_plan(ctx, duty, 1.0)?;
-    let mut sink = RowSink::open("--out", &a.out)?;
+    let mut sink = ctx.outputs.rows("--out", &a.out)?;
     let header = models::duty::DUTY_COLUMNS.to_vec();
     sink.header(&header)?;
     let (_, e) = models::duty::simulate_duty(cfg, &plan, design, |r| sink.push(r))

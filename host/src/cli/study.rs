@@ -13,7 +13,6 @@ use serde_json::json;
 use super::{args, work, Ctx};
 use crate::error::HemoptError;
 use crate::output::stdout::{emit, emit_json};
-use crate::output::Stage;
 
 /// `hemopt study`.
 #[derive(Debug, Args)]
@@ -29,7 +28,11 @@ pub enum StudyKind {
     /// The parameter study of Fig. 3.
     Params {
         /// Output directory.
-        #[arg(long, default_value = "hemopt-out", allow_hyphen_values = true)]
+        #[arg(
+            long,
+            default_value = "hemopt-out/study-params",
+            allow_hyphen_values = true
+        )]
         out: PathBuf,
         /// Coarser speed grid.
         #[arg(long)]
@@ -39,7 +42,11 @@ pub enum StudyKind {
     /// Pareto front by the ε-constraint method, the static travel as a constraint.
     Duty {
         /// Output directory.
-        #[arg(long, default_value = "hemopt-out", allow_hyphen_values = true)]
+        #[arg(
+            long,
+            default_value = "hemopt-out/study-duty",
+            allow_hyphen_values = true
+        )]
         out: PathBuf,
         /// Two ε levels, small budgets, short runs.
         #[arg(long)]
@@ -56,7 +63,11 @@ pub enum StudyKind {
     /// transfer from models No. 2 and 3, over several seeds.
     Fidelity {
         /// Output directory.
-        #[arg(long, default_value = "hemopt-out", allow_hyphen_values = true)]
+        #[arg(
+            long,
+            default_value = "hemopt-out/study-fidelity",
+            allow_hyphen_values = true
+        )]
         out: PathBuf,
         /// Shorter run-up and smaller budgets (reproduce.quick_*), 2 seeds
         /// unless --seeds says otherwise.
@@ -113,7 +124,9 @@ fn fidelity(
         if quick { " --quick" } else { "" },
         objective.name()
     );
-    let mut stage = Stage::folder("--out", out, &command, &crate::report::fidelity::names())?;
+    let mut stage =
+        ctx.outputs
+            .folder("--out", out, &command, &crate::report::fidelity::names())?;
     let settings = crate::study::fidelity::compare::FidelityStudySettings {
         objective,
         seeds,
@@ -171,7 +184,9 @@ fn params(ctx: &Ctx, out: &std::path::Path, quick: bool) -> Result<(), HemoptErr
     };
     ctx.admit(&work::parameter_study(&cfg))?;
     let command = format!("hemopt study params{}", if quick { " --quick" } else { "" });
-    let mut stage = Stage::folder("--out", out, &command, &crate::report::fig3::names())?;
+    let mut stage = ctx
+        .outputs
+        .folder("--out", out, &command, &crate::report::fig3::names())?;
     let mut settings = crate::reproduce::study_settings(&cfg);
     settings.progress = ctx.progress();
     let outcome = crate::study::parameter_study(&cfg, &settings).map_err(|e| {
@@ -254,7 +269,9 @@ fn duty(
     if let Some(b) = budget {
         let _ = write!(command, " --budget {b}");
     }
-    let mut stage = Stage::folder("--out", out, &command, &crate::report::duty::names())?;
+    let mut stage = ctx
+        .outputs
+        .folder("--out", out, &command, &crate::report::duty::names())?;
     let bar = ctx
         .progress()
         .count("duty study (models No. 1, 2, 3)", runs as u64, "designs");

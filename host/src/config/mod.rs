@@ -259,11 +259,14 @@ impl Config {
         Ok(cfg)
     }
 
-    /// Read a TOML file over the defaults and validate.
+    /// Read a TOML file over the defaults and validate; only a regular file of
+    /// at most [`CONFIG_MAX_BYTES`](crate::output::input::CONFIG_MAX_BYTES).
     pub fn from_file(path: &std::path::Path) -> Result<Self, HemoptError> {
-        let text = std::fs::read_to_string(path).map_err(|e| HemoptError::Input {
+        use crate::output::input::{read_bounded, CONFIG_MAX_BYTES};
+        let bytes = read_bounded("--config", path, CONFIG_MAX_BYTES)?;
+        let text = String::from_utf8(bytes).map_err(|_| HemoptError::Input {
             field: "--config".into(),
-            message: format!("cannot read {}: {e}", path.display()),
+            message: format!("cannot read {}: it is not text (UTF-8)", path.display()),
         })?;
         if text.trim().is_empty() {
             return Err(HemoptError::Input {

@@ -318,11 +318,8 @@ fn read_one(file: usize, source: &Source) -> Result<Vec<Measurement>, HemoptErro
 
 fn read_text(path: &Path) -> Result<String, HemoptError> {
     let shown = path.display();
-    let meta = std::fs::metadata(path).map_err(|e| input(format!("cannot read {shown}: {e}")))?;
-    if !meta.is_file() {
-        return Err(input(format!("{shown} is not a regular file")));
-    }
-    let bytes = std::fs::read(path).map_err(|e| input(format!("cannot read {shown}: {e}")))?;
+    let bytes =
+        crate::output::input::read_bounded(OPTION, path, crate::output::input::DATA_MAX_BYTES)?;
     let text =
         String::from_utf8(bytes).map_err(|_| input(format!("{shown} is not text (UTF-8)")))?;
     if text.trim().is_empty() {

@@ -77,7 +77,8 @@ fn cached_in<T: Serialize + DeserializeOwned>(
         _ => None,
     };
     if let (Some(p), Some(t)) = (&path, &text) {
-        let hit = std::fs::read(p)
+        // Only a regular file of bounded size (a FIFO here must not hang the run).
+        let hit = crate::output::input::read_bounded("cache", p, 16 << 20)
             .ok()
             .and_then(|b| serde_json::from_slice::<Entry<T>>(&b).ok())
             .filter(|e| e.version == version && e.key == key && &e.config == t);

@@ -6,6 +6,7 @@ use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 use crate::error::HemoptError;
+use crate::output::policy::Policy;
 use crate::output::stage::Stage;
 
 /// A streaming CSV writer into a staged file; see the module doc.
@@ -36,19 +37,24 @@ pub fn field(v: f64) -> String {
 impl RowSink {
     /// A sink for `path` with the columns `header`: see [`RowSink::open`].
     pub fn create(
+        policy: &Policy,
         option: &'static str,
         path: &Path,
         header: &[&str],
     ) -> Result<RowSink, HemoptError> {
-        let mut sink = Self::open(option, path)?;
+        let mut sink = Self::open(policy, option, path)?;
         sink.header(header)?;
         Ok(sink)
     }
 
     /// A sink for `path`, checked and locked now, before any work; `option`
     /// names the path in messages. The header comes next ([`RowSink::header`]).
-    pub fn open(option: &'static str, path: &Path) -> Result<RowSink, HemoptError> {
-        let stage = Stage::files(option, &[path])?;
+    pub fn open(
+        policy: &Policy,
+        option: &'static str,
+        path: &Path,
+    ) -> Result<RowSink, HemoptError> {
+        let stage = Stage::files(policy, option, &[path])?;
         let name = path
             .file_name()
             .and_then(|n| n.to_str())

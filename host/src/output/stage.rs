@@ -1,42 +1,57 @@
 //! Outputs published whole or not at all.
 //!
-//! A [`Stage`] is made before any work, from the paths a command will write:
+//! A [`Stage`] is made before any work, through the run's
+//! [`Policy`](crate::output::Policy), from the paths a command will write:
 //!
-//! 1. every destination is checked: an existing one must be a regular file (or,
-//!    for a folder of results, a real folder), never a symbolic link, a device,
-//!    a pipe or a socket; a path under a regular file is refused. Refusals are
-//!    exit status 2 and name the option (`--out`);
+//! 1. every destination is checked ([`crate::output::target`]): never an input
+//!    of the run, never over anything but a regular file, never a file hemopt
+//!    did not write or a write-protected one without `--force`, never into a
+//!    folder this user cannot write. Refusals are exit status 2 and name the
+//!    option (`--out`);
 //! 2. folders missing above the destination are created (and removed again if
 //!    the run fails or is interrupted);
 //! 3. the lock of each destination is taken ([`crate::output::lock`]);
-//! 4. a staging folder `.<name>.hemopt-staging-<pid>-<n>` is made in the
-//!    destination's parent (same file system, so publishing is a rename).
+//! 4. what gone runs left in that folder is taken away ([`crate::output::recover`]);
+//! 5. a staging folder `.<name>.hemopt-staging-<pid>-<start>-<n>` is made in
+//!    the destination's parent (same file system, so publishing is a rename).
 //!
 //! The command then writes its files into the staging folder. [`Stage::publish`]
-//! puts them in place, holding off SIGINT/SIGTERM for the few renames:
+//! checks every destination again (something may have appeared meanwhile),
+//! writes the folder's record of the files hemopt wrote
+//! ([`crate::output::ledger`]) and puts the files in place, holding off the
+//! signals for the few renames:
 //!
-//! - **files** (`simulate`'s CSV, `dynstiff`'s SVG and CSV): each staged file is
-//!   renamed onto its destination, replacing an earlier regular file atomically;
-//! - **a folder of results** (`reproduce`, `study params`): a new folder is the
-//!   staging folder renamed into place, whole, with its `manifest.json`; into an
-//!   existing folder the earlier `manifest.json` is removed first, the files are
-//!   renamed in, and the new `manifest.json`, listing the complete set, is
-//!   written last. A folder whose `manifest.json` is present holds the complete
-//!   set it lists; other files in it are not part of that set.
+//! - **files** (`simulate`'s CSV, `dynstiff`'s SVG and CSV): the record, then
+//!   each staged file renamed onto its destination, replacing an earlier file
+//!   atomically;
+//! - **a folder of results** (`reproduce`, `study …`, `fit`): a new folder is
+//!   the staging folder renamed into place, whole, with its `manifest.json` and
+//!   record; into an existing folder the record comes first, then the earlier
+//!   `manifest.json` is removed, the files are renamed in, and the new
+//!   `manifest.json`, listing the complete set, is written last. A folder whose
+//!   `manifest.json` is present holds the complete set it lists; other files in
+//!   it are not part of that set.
 //!
 //! A run that fails or is interrupted before publishing removes its staging
 //! folder, the folders it created and its locks: earlier outputs stay as they
 //! were and nothing new is left. Files are created with the usual mode under
-//! the user's umask (0666 and 0777 before the umask, as `touch` and `mkdir`).
+//! the user's umask (0666 and 0777 before the umask, as `touch` and `mkdir`);
+//! a write-protected file replaced under `--force` keeps its mode.
 
 use std::fs::OpenOptions;
 use std::io::Write;
+use std::os::unix::fs::PermissionsExt;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use crate::error::HemoptError;
 use crate::output::cleanup::{self, Entry, Token};
+use crate::output::input::kind;
+use crate::output::ledger::{self, Ledger, Record};
 use crate::output::lock::{self, Lock};
+use crate::output::policy::Policy;
+use crate::output::recover;
+use crate::output::target::{self, refuse};
 
 /// The name of the list of a published folder's files, written last.
 pub const MANIFEST: &str = "manifest.json";
@@ -59,11 +74,12 @@ enum Shape {
 #[derive(Debug)]
 pub struct Stage {
     option: &'static str,
+    policy: Policy,
     shape: Shape,
     /// The folder the outputs go into (for files) or beside (for a folder).
     parent: PathBuf,
-    staging: PathBuf,
-    staging_token: Token,
+    /// The staging folder and its registration, once made.
+    staging: Option<(PathBuf, Token)>,
     /// Folders this run created, outermost first.
     created: Vec<(PathBuf, Token)>,
     /// Staged files: name and size.
@@ -71,15 +87,7 @@ pub struct Stage {
     done: bool,
     /// The locks of the destinations, released last on success and first on
     /// failure.
-    _locks: Vec<Lock>,
-}
-
-fn refuse(option: &'static str, path: &Path, message: impl Into<String>) -> HemoptError {
-    HemoptError::Destination {
-        option,
-        path: path.display().to_string(),
-        message: message.into(),
-    }
+    locks: Vec<Lock>,
 }
 
 fn write_err(path: &Path, e: impl std::fmt::Display) -> HemoptError {
@@ -89,131 +97,7 @@ fn write_err(path: &Path, e: impl std::fmt::Display) -> HemoptError {
     }
 }
 
-/// What a path that is not a regular file is, in words.
-fn kind_of(m: &std::fs::Metadata) -> &'static str {
-    use std::os::unix::fs::FileTypeExt;
-    let t = m.file_type();
-    if t.is_symlink() {
-        "a symbolic link"
-    } else if t.is_dir() {
-        "a folder"
-    } else if t.is_block_device() {
-        "a block device"
-    } else if t.is_char_device() {
-        "a character device"
-    } else if t.is_fifo() {
-        "a named pipe"
-    } else if t.is_socket() {
-        "a socket"
-    } else {
-        "not a regular file"
-    }
-}
-
-/// `path` may be written as a file: absent or a regular file.
-fn check_file_target(option: &'static str, path: &Path, shown: &Path) -> Result<(), HemoptError> {
-    match std::fs::symlink_metadata(path) {
-        Ok(m) if m.file_type().is_file() => Ok(()),
-        Ok(m) => Err(refuse(
-            option,
-            shown,
-            format!(
-                "{} is {}: hemopt writes only new or regular files, never through or over anything else; give another path",
-                path.display(),
-                kind_of(&m)
-            ),
-        )),
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
-        // E.g. "Not a directory": the parents are checked next, with a better message.
-        Err(_) => Ok(()),
-    }
-}
-
-/// The folder `dir` exists as a folder, or is created with its missing parents
-/// (each registered for removal). A regular file or anything else in the way is
-/// refused.
-fn ensure_folder(
-    option: &'static str,
-    dir: &Path,
-    shown: &Path,
-    created: &mut Vec<(PathBuf, Token)>,
-) -> Result<(), HemoptError> {
-    let mut missing = Vec::new();
-    let mut p = dir.to_path_buf();
-    loop {
-        if p.as_os_str().is_empty() {
-            p = PathBuf::from(".");
-        }
-        match std::fs::metadata(&p) {
-            Ok(m) if m.is_dir() => break,
-            Ok(_) => {
-                return Err(refuse(
-                    option,
-                    shown,
-                    format!("{} is not a folder", p.display()),
-                ))
-            }
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-                missing.push(p.clone());
-                match p.parent() {
-                    Some(q) => p = q.to_path_buf(),
-                    None => break,
-                }
-            }
-            Err(e) => return Err(refuse(option, shown, format!("{}: {e}", p.display()))),
-        }
-    }
-    for m in missing.into_iter().rev() {
-        match std::fs::create_dir(&m) {
-            Ok(()) => {
-                let t = cleanup::register(Entry::EmptyDir(m.clone()));
-                created.push((m, t));
-            }
-            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists && m.is_dir() => {}
-            Err(e) => {
-                return Err(refuse(
-                    option,
-                    shown,
-                    format!("cannot create the folder {}: {e}", m.display()),
-                ))
-            }
-        }
-    }
-    Ok(())
-}
-
 static SERIAL: AtomicU64 = AtomicU64::new(0);
-
-/// Make the staging folder in `parent`.
-fn make_staging(
-    option: &'static str,
-    parent: &Path,
-    name: &str,
-    shown: &Path,
-) -> Result<(PathBuf, Token), HemoptError> {
-    for _ in 0..64 {
-        let n = SERIAL.fetch_add(1, Ordering::Relaxed);
-        let p = parent.join(format!(".{name}.hemopt-staging-{}-{n}", std::process::id()));
-        match std::fs::create_dir(&p) {
-            Ok(()) => {
-                let t = cleanup::register(Entry::Tree(p.clone()));
-                return Ok((p, t));
-            }
-            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
-            Err(e) => {
-                return Err(refuse(
-                    option,
-                    shown,
-                    format!(
-                        "cannot create a staging folder in {}: {e}",
-                        parent.display()
-                    ),
-                ))
-            }
-        }
-    }
-    Err(refuse(option, shown, "cannot name a staging folder"))
-}
 
 fn file_name(option: &'static str, path: &Path) -> Result<String, HemoptError> {
     path.file_name()
@@ -230,33 +114,67 @@ fn parent_of(path: &Path) -> PathBuf {
     }
 }
 
+fn is_dir(p: &Path) -> bool {
+    std::fs::symlink_metadata(p).is_ok_and(|m| m.file_type().is_dir())
+}
+
 impl Stage {
+    fn new(policy: &Policy, option: &'static str, shape: Shape, parent: PathBuf) -> Stage {
+        Stage {
+            option,
+            policy: policy.clone(),
+            shape,
+            parent,
+            staging: None,
+            created: Vec::new(),
+            staged: Vec::new(),
+            done: false,
+            locks: Vec::new(),
+        }
+    }
+
     /// A stage for files `paths` (all in one folder), named by `option`.
-    pub fn files(option: &'static str, paths: &[&Path]) -> Result<Stage, HemoptError> {
+    pub fn files(
+        policy: &Policy,
+        option: &'static str,
+        paths: &[&Path],
+    ) -> Result<Stage, HemoptError> {
         let first = paths
             .first()
             .ok_or_else(|| refuse(option, Path::new(""), "no file to write"))?;
         let parent = parent_of(first);
+        let ledger = if is_dir(&parent) {
+            target::ledger_of(policy, option, &parent, first)?
+        } else {
+            Ledger::default()
+        };
         let mut names = Vec::new();
         for p in paths {
             if parent_of(p) != parent {
                 return Err(refuse(option, p, "the files must go into one folder"));
             }
             names.push(file_name(option, p)?);
-            check_file_target(option, p, p)?;
+            target::check_file(policy, option, p, &ledger)?;
         }
-        let mut s = Self::open(option, Shape::Files, parent.clone(), None, first, &names[0])?;
-        names.sort();
-        for n in &names {
-            s._locks
+        let mut s = Stage::new(policy, option, Shape::Files, parent.clone());
+        target::ensure_folder(policy, option, &parent, first, &mut s.created)?;
+        let mut sorted = names.clone();
+        sorted.sort();
+        sorted.dedup();
+        for n in &sorted {
+            s.locks
                 .push(lock::acquire(&parent, n, option, &parent.join(n))?);
         }
+        let ours: Vec<&str> = sorted.iter().map(String::as_str).collect();
+        recover::sweep(&parent, &ours);
+        s.make_staging(&parent, &names[0], first)?;
         Ok(s)
     }
 
     /// A stage for the folder of results `dir`, written by `command`; `names` are
     /// the files it may hold (checked now, before any work).
     pub fn folder(
+        policy: &Policy,
         option: &'static str,
         dir: &Path,
         command: &str,
@@ -277,8 +195,10 @@ impl Stage {
                     .and_then(|n| n.to_str())
                     .map(str::to_string)
                     .ok_or_else(|| refuse(option, dir, "give a folder other than the root"))?;
+                target::check_folder(policy, option, dir, dir)?;
+                let ledger = target::ledger_of(policy, option, dir, dir)?;
                 for f in names.iter().map(String::as_str).chain([MANIFEST]) {
-                    check_file_target(option, &dir.join(f), dir)?;
+                    target::check_file(policy, option, &dir.join(f), &ledger)?;
                 }
                 let parent = abs.parent().map(Path::to_path_buf).unwrap_or_default();
                 // Stage where a rename into the folder works: beside it, or in it
@@ -294,57 +214,61 @@ impl Stage {
                     format!(
                         "{} is {}: give a folder (new or holding earlier results)",
                         dir.display(),
-                        kind_of(&m)
+                        kind(&m)
                     ),
                 ))
             }
             Err(_) => (parent_of(dir), file_name(option, dir)?, None),
         };
-        let mut s = Self::open(option, shape, parent.clone(), base, dir, &name)?;
-        s._locks.push(lock::acquire(&parent, &name, option, dir)?);
+        let mut s = Stage::new(policy, option, shape, parent.clone());
+        target::ensure_folder(policy, option, &parent, dir, &mut s.created)?;
+        s.locks.push(lock::acquire(&parent, &name, option, dir)?);
+        recover::sweep(&parent, &[&name]);
+        if let Some(b) = &base {
+            recover::sweep(b, &[&name]);
+        }
+        s.make_staging(base.as_deref().unwrap_or(&parent), &name, dir)?;
         Ok(s)
     }
 
-    /// Create the missing folders up to `parent` and the staging folder (in
-    /// `base`, default `parent`).
-    fn open(
-        option: &'static str,
-        shape: Shape,
-        parent: PathBuf,
-        base: Option<PathBuf>,
-        shown: &Path,
-        name: &str,
-    ) -> Result<Stage, HemoptError> {
-        let mut created = Vec::new();
-        let made = ensure_folder(option, &parent, shown, &mut created)
-            .and_then(|()| make_staging(option, base.as_deref().unwrap_or(&parent), name, shown));
-        match made {
-            Ok((staging, staging_token)) => Ok(Stage {
-                option,
-                shape,
-                parent,
-                staging,
-                staging_token,
-                created,
-                staged: Vec::new(),
-                done: false,
-                _locks: Vec::new(),
-            }),
-            Err(e) => {
-                for (p, t) in created.into_iter().rev() {
-                    let _ = std::fs::remove_dir(&p);
-                    cleanup::forget(t);
+    /// Make the staging folder in `base`, named after the output `name`.
+    fn make_staging(&mut self, base: &Path, name: &str, shown: &Path) -> Result<(), HemoptError> {
+        for _ in 0..64 {
+            let n = SERIAL.fetch_add(1, Ordering::Relaxed);
+            let p = base.join(recover::staging_name(name, n));
+            match std::fs::create_dir(&p) {
+                Ok(()) => {
+                    let t = cleanup::register(Entry::Tree(p.clone()));
+                    self.staging = Some((p, t));
+                    return Ok(());
                 }
-                Err(e)
+                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
+                Err(e) => {
+                    return Err(refuse(
+                        self.option,
+                        shown,
+                        format!("cannot create a staging folder in {}: {e}", base.display()),
+                    ))
+                }
             }
         }
+        Err(refuse(self.option, shown, "cannot name a staging folder"))
+    }
+
+    fn staging(&self) -> &Path {
+        self.staging.as_ref().map_or(Path::new(""), |(p, _)| p)
     }
 
     /// The path a staged file `name` will be published to.
     pub fn destination(&self, name: &str) -> PathBuf {
+        self.target_dir().join(name)
+    }
+
+    /// The folder the files go into.
+    fn target_dir(&self) -> PathBuf {
         match &self.shape {
-            Shape::Files => self.parent.join(name),
-            Shape::Folder { dir, .. } => dir.join(name),
+            Shape::Files => self.parent.clone(),
+            Shape::Folder { dir, .. } => dir.clone(),
         }
     }
 
@@ -353,7 +277,7 @@ impl Stage {
         OpenOptions::new()
             .write(true)
             .create_new(true)
-            .open(self.staging.join(name))
+            .open(self.staging().join(name))
             .map_err(|e| write_err(&self.destination(name), e))
     }
 
@@ -391,6 +315,44 @@ impl Stage {
         text.into_bytes()
     }
 
+    /// The names published: the staged files, and the manifest of a folder.
+    fn published(&self) -> Vec<String> {
+        let mut names: Vec<String> = self.staged.iter().map(|(n, _)| n.clone()).collect();
+        if matches!(self.shape, Shape::Folder { .. }) {
+            names.push(MANIFEST.into());
+        }
+        names
+    }
+
+    /// Check every destination in the folder `into` again (it exists: its
+    /// record is read; else nothing is there to check), give a write-protected
+    /// file replaced under `--force` its mode, and stage the folder's record.
+    fn prepare(&self, into: &Path) -> Result<(), HemoptError> {
+        let old = if is_dir(into) {
+            target::ledger_of(&self.policy, self.option, into, into)?
+        } else {
+            Ledger::default()
+        };
+        let mut records = Vec::new();
+        for n in self.published() {
+            let staged = self.staging().join(&n);
+            if let Some(mode) = target::check_file(&self.policy, self.option, &into.join(&n), &old)?
+            {
+                std::fs::set_permissions(&staged, std::fs::Permissions::from_mode(mode))
+                    .map_err(|e| write_err(&into.join(&n), e))?;
+            }
+            let m = std::fs::metadata(&staged).map_err(|e| write_err(&into.join(&n), e))?;
+            records.push(Record::of(&n, &m));
+        }
+        let name = ledger::name_in(into);
+        let _ = std::fs::remove_file(self.staging().join(&name));
+        let bytes = old.updated(into, &records);
+        let mut f = self.create(&name)?;
+        f.write_all(&bytes)
+            .and_then(|()| f.sync_all())
+            .map_err(|e| write_err(&into.join(&name), e))
+    }
+
     /// Put the staged files in place; see the module doc. Signals wait until
     /// the renames are done.
     pub fn publish(mut self) -> Result<(), HemoptError> {
@@ -403,12 +365,22 @@ impl Stage {
                 .and_then(|()| f.sync_all())
                 .map_err(|e| write_err(&dest, e))?;
         }
+        let into = self.target_dir();
+        // One update of a folder's record at a time.
+        let _held = if is_dir(&into) {
+            ledger::hold_folder(&into).map_err(|e| write_err(&into, e))?
+        } else {
+            None
+        };
+        self.prepare(&into)?;
         let mut reg = cleanup::hold();
         let result = self.put_in_place();
         if result.is_ok() {
             self.done = true;
-            let _ = std::fs::remove_dir_all(&self.staging);
-            reg.forget(self.staging_token);
+            if let Some((p, t)) = self.staging.take() {
+                let _ = std::fs::remove_dir_all(&p);
+                reg.forget(t);
+            }
             for (_, t) in self.created.drain(..) {
                 reg.forget(t);
             }
@@ -417,65 +389,60 @@ impl Stage {
         result
     }
 
+    fn rename_in(&self, name: &str, into: &Path) -> Result<(), HemoptError> {
+        let dest = into.join(name);
+        std::fs::rename(self.staging().join(name), &dest).map_err(|e| write_err(&dest, e))
+    }
+
     fn put_in_place(&self) -> Result<(), HemoptError> {
         let option = self.option;
-        match &self.shape {
-            Shape::Files => {
-                for (n, _) in &self.staged {
-                    let dest = self.parent.join(n);
-                    check_file_target(option, &dest, &dest)?;
-                    std::fs::rename(self.staging.join(n), &dest)
-                        .map_err(|e| write_err(&dest, e))?;
-                }
-                Ok(())
+        let Shape::Folder { dir, .. } = &self.shape else {
+            self.rename_in(&ledger::name_in(&self.parent), &self.parent)?;
+            for (n, _) in &self.staged {
+                self.rename_in(n, &self.parent)?;
             }
-            Shape::Folder { dir, .. } => {
-                match std::fs::symlink_metadata(dir) {
-                    Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-                        // A new folder: the staging folder, whole, with its manifest.
-                        match std::fs::rename(&self.staging, dir) {
-                            Ok(()) => return Ok(()),
-                            // Someone made the folder meanwhile (e.g. another
-                            // command's file into it): publish into it instead.
-                            Err(e)
-                                if matches!(
-                                    e.kind(),
-                                    std::io::ErrorKind::DirectoryNotEmpty
-                                        | std::io::ErrorKind::AlreadyExists
-                                ) && std::fs::symlink_metadata(dir)
-                                    .is_ok_and(|m| m.file_type().is_dir()) => {}
-                            Err(e) => return Err(write_err(dir, e)),
-                        }
-                    }
-                    Ok(m) if m.file_type().is_dir() => {}
-                    Ok(m) => {
-                        return Err(refuse(
-                            option,
-                            dir,
-                            format!("{} is {}", dir.display(), kind_of(&m)),
-                        ))
+            return Ok(());
+        };
+        match std::fs::symlink_metadata(dir) {
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+                // A new folder: the staging folder, whole, with its manifest.
+                match std::fs::rename(self.staging(), dir) {
+                    Ok(()) => return Ok(()),
+                    // Someone made the folder meanwhile (e.g. another
+                    // command's file into it): publish into it instead.
+                    Err(e)
+                        if matches!(
+                            e.kind(),
+                            std::io::ErrorKind::DirectoryNotEmpty
+                                | std::io::ErrorKind::AlreadyExists
+                        ) && is_dir(dir) =>
+                    {
+                        self.prepare(dir)?;
                     }
                     Err(e) => return Err(write_err(dir, e)),
                 }
-                for (n, _) in self.staged.iter().map(|(n, b)| (n.as_str(), b)) {
-                    check_file_target(option, &dir.join(n), dir)?;
-                }
-                check_file_target(option, &dir.join(MANIFEST), dir)?;
-                // The earlier set is no longer complete from here on: say so first.
-                match std::fs::remove_file(dir.join(MANIFEST)) {
-                    Ok(()) => {}
-                    Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
-                    Err(e) => return Err(write_err(&dir.join(MANIFEST), e)),
-                }
-                for (n, _) in &self.staged {
-                    let dest = dir.join(n);
-                    std::fs::rename(self.staging.join(n), &dest)
-                        .map_err(|e| write_err(&dest, e))?;
-                }
-                let dest = dir.join(MANIFEST);
-                std::fs::rename(self.staging.join(MANIFEST), &dest).map_err(|e| write_err(&dest, e))
             }
+            Ok(m) if m.file_type().is_dir() => {}
+            Ok(m) => {
+                return Err(refuse(
+                    option,
+                    dir,
+                    format!("{} is {}", dir.display(), kind(&m)),
+                ))
+            }
+            Err(e) => return Err(write_err(dir, e)),
         }
+        self.rename_in(&ledger::name_in(dir), dir)?;
+        // The earlier set is no longer complete from here on: say so first.
+        match std::fs::remove_file(dir.join(MANIFEST)) {
+            Ok(()) => {}
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(e) => return Err(write_err(&dir.join(MANIFEST), e)),
+        }
+        for (n, _) in &self.staged {
+            self.rename_in(n, dir)?;
+        }
+        self.rename_in(MANIFEST, dir)
     }
 }
 
@@ -487,10 +454,12 @@ impl Drop for Stage {
         // Not published: take away what this run made. The locks first (their
         // files sit in the folders this run may have created), then the staging
         // folder and the created folders, newest first.
-        self._locks.clear();
+        self.locks.clear();
         let mut reg = cleanup::hold();
-        let _ = std::fs::remove_dir_all(&self.staging);
-        reg.forget(self.staging_token);
+        if let Some((p, t)) = self.staging.take() {
+            let _ = std::fs::remove_dir_all(&p);
+            reg.forget(t);
+        }
         for (p, t) in self.created.drain(..).rev() {
             let _ = std::fs::remove_dir(&p);
             reg.forget(t);
