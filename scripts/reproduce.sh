@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The main job: the paper's studies on the built-in defaults into hemopt-out/.
+# The main job: the paper's studies on the built-in defaults into
+# hemopt-out/reproduce/ (each command has its own folder under hemopt-out/).
 # Extra arguments go to `hemopt reproduce` (e.g. --quick, --seed N, --out DIR).
 # Sets up the host toolchain only (scripts/setup-toolchain.sh).
 set -euo pipefail

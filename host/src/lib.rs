@@ -13,8 +13,10 @@
 //! - [`vehicle`]: models No. 1 and No. 2 (structure, dynamics, analytic Jacobian and
 //!   the structured Rosenbrock solve; model No. 2 on a moving base);
 //! - [`error`]: the host's error type, exit statuses and messages in the user's terms;
-//! - [`output`]: output files staged, locked and published whole; stdout that a
-//!   closed pipe cannot break;
+//! - [`output`]: output files checked (never over an input, nor over a file
+//!   hemopt did not write without `--force`), locked, staged and published
+//!   whole, with the leftovers of killed runs taken away; input files read
+//!   only when regular and bounded; stdout that a closed pipe cannot break;
 //! - [`progress`]: progress bars on a terminal's standard error, one labelled
 //!   line per concurrent job (handed down by the command line);
 //! - [`cpu_time`]: the process's CPU time, every thread, for the cost of a stage;

@@ -86,9 +86,8 @@ pub fn run(ctx: &Ctx, a: &FitArgs) -> Result<(), HemoptError> {
         &settings.dynstiff,
     ))?;
     let command = command_line(a, &settings);
-    let outputs = sources.iter().fold(ctx.outputs.clone(), |p, s| {
-        p.with_input(data::OPTION, &s.path)
-    });
+    let inputs = sources.iter().map(|s| s.path.as_path());
+    let outputs = ctx.outputs.clone().with_inputs(data::OPTION, inputs);
     let mut stage = outputs.folder("--out", &a.out, &command, &crate::report::fit::names())?;
     let t0 = std::time::Instant::now();
     let outcome = fit::fit(&base, &measured, &settings)?;

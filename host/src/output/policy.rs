@@ -32,6 +32,18 @@ impl Policy {
         self
     }
 
+    /// The same with each of the files `paths` read for `option` among the
+    /// inputs.
+    pub fn with_inputs<'a>(
+        self,
+        option: &str,
+        paths: impl IntoIterator<Item = &'a Path>,
+    ) -> Policy {
+        paths
+            .into_iter()
+            .fold(self, |p, path| p.with_input(option, path))
+    }
+
     /// Whether `--force` was given.
     pub fn force(&self) -> bool {
         self.force
