@@ -115,7 +115,7 @@ fn ignored_at_start() -> u64 {
 }
 
 /// The signals [`watch_signals`] takes: those of [`SIGNALS`] not in the mask
-/// `ignored` (as [`ignored_at_start`] gives it).
+/// `ignored` (bit `n - 1` for signal `n`, as `SigIgn` of `/proc/self/status`).
 pub fn handled(ignored: u64) -> Vec<i32> {
     SIGNALS
         .iter()

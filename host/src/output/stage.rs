@@ -1,7 +1,7 @@
 //! Outputs published whole or not at all.
 //!
 //! A [`Stage`] is made before any work, through the run's
-//! [`Policy`](crate::output::Policy), from the paths a command will write:
+//! [`Policy`], from the paths a command will write:
 //!
 //! 1. every destination is checked ([`crate::output::target`]): never an input
 //!    of the run, never over anything but a regular file, never a file hemopt
