@@ -11,7 +11,6 @@ use super::{args, Ctx};
 use crate::error::HemoptError;
 use crate::fit::{self, data, FitSettings, RIG_PARAMETERS};
 use crate::output::stdout::{emit, emit_json};
-use crate::output::Stage;
 use crate::work;
 
 /// `hemopt fit`.
@@ -88,7 +87,9 @@ pub fn run(ctx: &Ctx, a: &FitArgs) -> Result<(), HemoptError> {
         &settings.dynstiff,
     ))?;
     let command = command_line(a, &settings);
-    let mut stage = Stage::folder("--out", &a.out, &command, &crate::report::fit::names())?;
+    let inputs = sources.iter().map(|s| s.path.as_path());
+    let outputs = ctx.outputs.clone().with_inputs(data::OPTION, inputs);
+    let mut stage = outputs.folder("--out", &a.out, &command, &crate::report::fit::names())?;
     let t0 = std::time::Instant::now();
     let outcome = fit::fit(&base, &measured, &settings)?;
     let seconds = t0.elapsed().as_secs_f64();

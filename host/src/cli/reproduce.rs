@@ -10,14 +10,17 @@ use serde_json::json;
 use super::{args, Ctx};
 use crate::error::HemoptError;
 use crate::output::stdout::{emit, emit_json};
-use crate::output::Stage;
 use crate::work;
 
 /// `hemopt reproduce`.
 #[derive(Debug, Args)]
 pub struct ReproduceArgs {
     /// Output directory.
-    #[arg(long, default_value = "hemopt-out", allow_hyphen_values = true)]
+    #[arg(
+        long,
+        default_value = "hemopt-out/reproduce",
+        allow_hyphen_values = true
+    )]
     pub out: PathBuf,
     /// Coarser settings (shorter run-up, smaller budgets, coarser grids).
     #[arg(long)]
@@ -52,7 +55,7 @@ pub fn run(ctx: &Ctx, a: &ReproduceArgs) -> Result<(), HemoptError> {
         if a.quick { " --quick" } else { "" },
         opts.seed
     );
-    let mut stage = Stage::folder(
+    let mut stage = ctx.outputs.folder(
         "--out",
         &a.out,
         &command,

@@ -1,6 +1,7 @@
 //! `hemopt simulate`: a time series of one model into a CSV file, streamed row
-//! by row ([`RowSink`]) and published when complete: the run-up, a run at a
-//! constant speed, or a low-speed duty (`crate::scenario`).
+//! by row ([`RowSink`](crate::output::RowSink)) and published when complete:
+//! the run-up, a run at a constant speed, or a low-speed duty
+//! (`crate::scenario`).
 
 use clap::Args;
 use hemopt_core::excitation::SpeedProfile;
@@ -10,7 +11,6 @@ use super::{args, Ctx};
 use crate::error::{bound, design_context, num, HemoptError, SpeedAt};
 use crate::models::{self, base, sample};
 use crate::output::stdout::{emit, emit_json};
-use crate::output::RowSink;
 use crate::scenario::{Duty, Scenario};
 
 /// `hemopt simulate`.
@@ -98,7 +98,7 @@ pub fn run(ctx: &Ctx, a: &SimulateArgs) -> Result<(), HemoptError> {
     };
     let scenario = scenario(ctx, a)?;
     ctx.admit(&crate::work::series(cfg, kind, &scenario))?;
-    let mut sink = RowSink::open("--out", &a.out)?;
+    let mut sink = ctx.outputs.rows("--out", &a.out)?;
     let name = scenario.name();
     let at = scenario.engine_on().then_some(SpeedAt(*scenario.profile()));
     let fail = |e: HemoptError| {
