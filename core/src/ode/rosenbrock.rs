@@ -111,6 +111,14 @@ impl<R: Real, const N: usize, L> Rosenbrock<R, N, L> {
         self
     }
 
+    /// Start the next [`Integrator::advance`] from the caller's `(t, y)`, keeping
+    /// the step size: for a system whose input changed at `t` (a new
+    /// communication step of a co-simulation), where continuing the own
+    /// trajectory would reuse derivatives of the old input.
+    pub fn restart(&mut self) {
+        self.out = None;
+    }
+
     /// The method.
     pub fn method(&self) -> RosenbrockMethod {
         self.method
