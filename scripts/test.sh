@@ -34,3 +34,13 @@ done
 echo "== tests"
 cargo test --workspace
 cargo test -p hemopt-core --features micromath --lib real::
+echo "== the FMU under FMPy: hemopt fmu writes it, fmu/tests (pytest) run it"
+scripts/setup-python.sh
+# The hemopt that the tests above built, and the FMU's library in the same
+# (test) profile; the FMU goes into a folder of its own.
+cargo build --profile test -p hemopt -p hemopt-fmu
+rm -rf target/fmu-test
+target/debug/hemopt fmu --out target/fmu-test/mount.fmu --library target/debug/libhemopt_fmu.so
+HEMOPT=target/debug/hemopt HEMOPT_FMU_LIBRARY=target/debug/libhemopt_fmu.so \
+  HEMOPT_FMU=target/fmu-test/mount.fmu \
+  target/python-venv/bin/python -m pytest -q -p no:cacheprovider fmu/tests

@@ -24,6 +24,7 @@ mod duty;
 mod duty_reduced;
 mod dynstiff;
 mod fit;
+mod fmu;
 mod modes;
 mod objective;
 mod optimize;
@@ -92,6 +93,8 @@ pub enum Command {
     Modes(modes::ModesArgs),
     /// Mount parameters fitted to measured dynamic stiffness (CSV).
     Fit(fit::FitArgs),
+    /// The configured mount as an FMI 2.0 FMU (Model Exchange and Co-Simulation).
+    Fmu(fmu::FmuArgs),
 }
 
 /// What every command gets: the configuration, the output mode, the ceiling.
@@ -189,6 +192,7 @@ pub fn run(cli: Cli) -> Result<(), HemoptError> {
         Command::DtsBench(a) => dts_bench::run(&ctx, &a),
         Command::Modes(a) => modes::run(&ctx, &a),
         Command::Fit(a) => fit::run(&ctx, &a),
+        Command::Fmu(a) => fmu::run(&ctx, &a),
         Command::Config(a) => config_cmd::run(&ctx, &a),
     }
 }
