@@ -41,6 +41,6 @@ scripts/setup-python.sh
 cargo build --profile test -p hemopt -p hemopt-fmu
 rm -rf target/fmu-test
 target/debug/hemopt fmu --out target/fmu-test/mount.fmu --library target/debug/libhemopt_fmu.so
-HEMOPT=target/debug/hemopt HEMOPT_FMU_LIBRARY=target/debug/libhemopt_fmu.so \
+PYTHONDONTWRITEBYTECODE=1 HEMOPT=target/debug/hemopt HEMOPT_FMU_LIBRARY=target/debug/libhemopt_fmu.so \
   HEMOPT_FMU=target/fmu-test/mount.fmu \
   target/python-venv/bin/python -m pytest -q -p no:cacheprovider fmu/tests

@@ -116,11 +116,15 @@ pub fn known_index(var: Var) -> Option<usize> {
 }
 
 /// The knowns of every computed variable: the inputs and states its partials
-/// can make non-zero, for `ModelStructure`. Taken from the partials of the
-/// built-in mount (bell plate fitted, nonlinear decoupler: every term present)
-/// at a few generic points, so it holds for any mount the FMU may be given.
+/// can make non-zero, for `ModelStructure`. Taken from the partials at a few
+/// generic points of a mount with every term present: the built-in one (bell
+/// plate fitted, nonlinear decoupler) with `A_m ≠ A_p` (else eq. (7) loses its
+/// `P_b` term) and a turbulent inertia-track resistance, so that it holds for
+/// any mount the FMU may be given.
 pub fn dependencies(var: Var) -> Vec<usize> {
-    let raw = hemopt_core::hem::HemRaw::<f64>::baseline();
+    let mut raw = hemopt_core::hem::HemRaw::<f64>::baseline();
+    raw.a_m = 1.1 * raw.a_p;
+    raw.r_i_turb = 1e12;
     let Ok(hem) = HemParams::new(raw) else {
         return (0..N_KNOWN).collect();
     };
@@ -232,6 +236,8 @@ mod tests {
             raw.bell = bell;
             raw.decoupler = dec;
             raw.r_i_turb = 3e13;
+            out.push(HemParams::new(raw).unwrap());
+            raw.a_m = 1.05 * raw.a_p;
             out.push(HemParams::new(raw).unwrap());
         }
         out

@@ -82,7 +82,7 @@ pub fn run(ctx: &Ctx, a: &FmuArgs) -> Result<(), HemoptError> {
     // The destination is checked and locked before the library is looked for
     // (and perhaps built).
     let mut stage = Stage::files("--out", &[&a.out])?;
-    let (library, bytes) = library(a.library.as_deref())?;
+    let (library, bytes) = library(a.library.as_deref(), crate::progress::wanted(ctx.json))?;
     let body = resource_body(&values);
     let guid = format!(
         "{{{}}}",
@@ -154,7 +154,9 @@ fn pack(
 }
 
 /// The library to pack and its bytes (see the module doc).
-fn library(given: Option<&Path>) -> Result<(PathBuf, Vec<u8>), HemoptError> {
+/// `chatty`: say so, and let cargo tell its progress, on standard error (a
+/// terminal, not under `--json`); otherwise cargo speaks only of errors.
+fn library(given: Option<&Path>, chatty: bool) -> Result<(PathBuf, Vec<u8>), HemoptError> {
     if let Some(p) = given {
         return checked("--library", p);
     }
@@ -167,7 +169,7 @@ fn library(given: Option<&Path>) -> Result<(PathBuf, Vec<u8>), HemoptError> {
     let dir = exe.parent().map(Path::to_path_buf).unwrap_or_default();
     let beside = dir.join(LIBRARY_FILE);
     if let Some((source, target, profile)) = cargo_target(&dir) {
-        build(&source, &target, &profile, beside.is_file())?;
+        build(&source, &target, &profile, beside.is_file(), chatty)?;
     }
     if beside.is_file() {
         checked("--library", &beside)
@@ -196,9 +198,18 @@ fn cargo_target(dir: &Path) -> Option<(PathBuf, PathBuf, String)> {
 
 /// `cargo build -p hemopt-fmu` for `profile` in `source`, its output on
 /// standard error. Without cargo, a library already there is taken as it is.
-fn build(source: &Path, target: &Path, profile: &str, present: bool) -> Result<(), HemoptError> {
+fn build(
+    source: &Path,
+    target: &Path,
+    profile: &str,
+    present: bool,
+    chatty: bool,
+) -> Result<(), HemoptError> {
     let mut cmd = std::process::Command::new(std::env::var_os("CARGO").unwrap_or("cargo".into()));
     cmd.args(["build", "-p", "hemopt-fmu"]);
+    if !chatty {
+        cmd.arg("--quiet");
+    }
     match profile {
         "debug" => {}
         "release" => {
