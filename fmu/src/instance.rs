@@ -220,7 +220,9 @@ impl Instance {
         if !start.is_finite() {
             return refuse(format!("startTime = {start} is not a finite number"));
         }
-        if let Some(tol) = tolerance {
+        // Model Exchange leaves the integration, and its tolerance, to the
+        // importer; Co-Simulation's Rodas4 takes it in place of `cs_rtol`.
+        if let (Some(tol), Kind::CoSimulation) = (tolerance, self.kind) {
             let p = SOLVER_PARAMETERS[0];
             if !(tol > p.min && tol <= p.max) {
                 return refuse(format!(
