@@ -24,6 +24,7 @@ mod config_cmd;
 mod dts_bench;
 mod dynstiff;
 mod fit;
+mod fmu;
 pub mod limit;
 mod modes;
 mod objective;
@@ -96,6 +97,8 @@ pub enum Command {
     Modes(modes::ModesArgs),
     /// Mount parameters fitted to measured dynamic stiffness (CSV).
     Fit(fit::FitArgs),
+    /// The configured mount as an FMI 2.0 FMU (Model Exchange and Co-Simulation).
+    Fmu(fmu::FmuArgs),
 }
 
 /// What every command gets: the configuration, the output mode, the ceiling.
@@ -200,6 +203,7 @@ pub fn run(cli: Cli) -> Result<(), HemoptError> {
         Command::DtsBench(a) => dts_bench::run(&ctx, &a),
         Command::Modes(a) => modes::run(&ctx, &a),
         Command::Fit(a) => fit::run(&ctx, &a),
+        Command::Fmu(a) => fmu::run(&ctx, &a),
         Command::Config(a) => config_cmd::run(&ctx, &a),
     }
 }
