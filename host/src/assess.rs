@@ -172,6 +172,23 @@ pub fn scenario_for(cfg: &Config, kind: ModelKind, duty: Duty) -> Result<Scenari
     }
 }
 
+/// The objective of `duty` among a run's measures: the run-up's band-limited
+/// mean square, the low-speed duties' `W_k` RMS.
+pub fn duty_objective(duty: Duty, m: &Measures) -> f64 {
+    match duty {
+        Duty::RunUp => m.objective,
+        Duty::Idle | Duty::Road | Duty::IdleRoad => m.wk_rms,
+    }
+}
+
+/// The unit of `duty`'s objective in model `kind`, and what it measures.
+pub fn duty_unit(duty: Duty, kind: ModelKind) -> (&'static str, &'static str) {
+    match duty {
+        Duty::RunUp => (kind.objective_unit(), kind.objective_signal()),
+        Duty::Idle | Duty::Road | Duty::IdleRoad => (kind.signal_unit(), kind.duty_signal()),
+    }
+}
+
 /// `design` in model `kind` under `duty`, against the baseline design under
 /// the same scenario (run side by side; once when the design is the baseline).
 /// `estimated_cpu_s` is the estimate the run was admitted with.
@@ -214,15 +231,12 @@ pub fn assess(
         let (a, b) = rayon::join(|| run(&base_design), || run(design));
         (a?, b?)
     };
-    let (objective, j0) = match duty {
-        Duty::RunUp => (m.objective, m0.objective),
-        Duty::Idle | Duty::Road | Duty::IdleRoad => (m.wk_rms, m0.wk_rms),
-    };
-    let (what, unit, signal) = match duty {
-        Duty::RunUp => ("objective", kind.objective_unit(), kind.objective_signal()),
-        Duty::Idle | Duty::Road | Duty::IdleRoad => {
-            ("W_k RMS", kind.signal_unit(), kind.duty_signal())
-        }
+    let (objective, j0) = (duty_objective(duty, &m), duty_objective(duty, &m0));
+    let (unit, signal) = duty_unit(duty, kind);
+    let what = if duty == Duty::RunUp {
+        "objective"
+    } else {
+        "W_k RMS"
     };
     crate::error::check_reference(
         format!("model No. {}, duty {}", kind.number(), duty.name()),

@@ -97,6 +97,9 @@ pub enum HemoptError {
     /// Standard output was closed by its reader.
     #[error("standard output closed")]
     BrokenPipe,
+    /// The caller asked the run to stop (a library caller's cancel flag).
+    #[error("interrupted: the run was asked to stop")]
+    Interrupted,
 }
 
 /// An engine-speed profile and a way to read it at a time: lets a failure say
@@ -416,6 +419,8 @@ impl HemoptError {
             HemoptError::Vehicle(crate::vehicle::VehicleError::Ode(_)) => 1,
             HemoptError::Vehicle(_) => 2,
             HemoptError::BrokenPipe => EXIT_BROKEN_PIPE,
+            // 128 + SIGINT, as a shell reports an interrupted program.
+            HemoptError::Interrupted => 130,
         }
     }
     /// A simulation error with the names of the states.

@@ -45,6 +45,7 @@
 //! Each module imports only modules above it in this list (and the core).
 
 pub mod assess;
+pub mod batch;
 pub mod cli;
 pub mod config;
 pub mod constrained;

@@ -21,7 +21,9 @@
 //! Evaluations are counted by the core's [`Tally`], in ask order: a failed
 //! evaluation (an error, or a value that is not finite) reaches the machine as
 //! its worst value, and the first error is kept and reported
-//! ([`Outcome::first_failure`]). The machines work on arrays of a fixed length:
+//! ([`Outcome::first_failure`]); an evaluation that returns
+//! [`HemoptError::Interrupted`] (a caller asked to stop) ends the search with it.
+//! The machines work on arrays of a fixed length:
 //! the number of variables is dispatched to a constant here, once.
 
 use std::collections::HashMap;
@@ -75,7 +77,7 @@ pub enum Strategy {
 }
 
 /// How to run a search.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct SearchOptions {
     /// Evaluations allowed.
     pub budget: u64,
@@ -237,6 +239,13 @@ fn search_in<const N: usize>(
         } else {
             fresh.iter().map(f).collect()
         };
+        // A caller's request to stop is no failed evaluation: the search ends.
+        if outcomes
+            .iter()
+            .any(|r| matches!(r, Err(HemoptError::Interrupted)))
+        {
+            return Err(HemoptError::Interrupted);
+        }
         // The fresh points' outcomes, in ask order of their first appearance.
         let mut outcomes: HashMap<[u64; N], Result<f64, HemoptError>> =
             fresh.iter().map(bits).zip(outcomes).collect();

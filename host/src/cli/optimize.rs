@@ -96,6 +96,7 @@ pub fn run(ctx: &Ctx, a: &OptimizeArgs) -> Result<(), HemoptError> {
         via,
         budget: args::count_in("--budget", a.budget.unwrap_or(default_budget), 1, 1_000_000)?,
         seed: a.seed.unwrap_or(cfg.reproduce.seed),
+        cancel: None,
     };
     let w = crate::work::optimization(cfg, &o)?;
     ctx.admit(&w)?;

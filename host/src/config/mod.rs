@@ -303,6 +303,29 @@ impl Config {
         Self::from_toml(&text)
     }
 
+    /// This configuration with the `[hem]` value `key` set to `value`,
+    /// validated as the `[hem]` table is (the error names `hem.<key>` and its
+    /// range).
+    pub fn with_hem(&self, key: &str, value: f64) -> Result<Config, HemoptError> {
+        let mut c = self.clone();
+        let Some(slot) = c.hem.get_mut(key) else {
+            let keys: Vec<&str> = hemopt_core::hem::HEM_PARAMETERS
+                .iter()
+                .map(|p| p.name)
+                .collect();
+            return Err(HemoptError::Input {
+                field: format!("hem.{key}"),
+                message: format!(
+                    "`{key}` is not a value of [hem]; allowed: {}",
+                    keys.join(", ")
+                ),
+            });
+        };
+        *slot = value;
+        c.validate()?;
+        Ok(c)
+    }
+
     /// The configuration as TOML.
     pub fn to_toml(&self) -> String {
         toml::to_string(self).unwrap_or_default()

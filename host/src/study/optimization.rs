@@ -18,7 +18,7 @@ use crate::progress::Progress;
 use crate::work::WorkFigures;
 
 /// How to optimize.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct OptimizeOptions {
     /// The model whose objective is minimized.
     pub kind: ModelKind,
@@ -30,6 +30,10 @@ pub struct OptimizeOptions {
     pub budget: u64,
     /// Seed.
     pub seed: u64,
+    /// Set by the caller to stop a plain DTS search between evaluations: it
+    /// ends with `HemoptError::Interrupted` (the multi-fidelity strategy runs
+    /// to its end).
+    pub cancel: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
 }
 
 /// The outcome of `hemopt optimize`.
@@ -81,7 +85,19 @@ pub fn optimization(
             let what = || format!("optimizing model No. {}", o.kind.number());
             let plan = Plan::new(cfg, o.kind, o.objective).map_err(|e| context(e, what()))?;
             let bar = progress.optimization(o.kind.number(), o.budget, o.objective.unit(o.kind));
-            let r = optimize(&plan, o.budget, o.seed, &bar, &|e| e())
+            let stop = || {
+                o.cancel
+                    .as_ref()
+                    .is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed))
+            };
+            let through = |e: &crate::plan::Evaluation<'_>| {
+                if stop() {
+                    Err(HemoptError::Interrupted)
+                } else {
+                    e()
+                }
+            };
+            let r = optimize(&plan, o.budget, o.seed, &bar, &through)
                 .map_err(|e| context(e, what()))?;
             (r, None)
         }
