@@ -132,6 +132,29 @@ impl Ctx {
     }
 }
 
+/// Publish a study's folder: `files` into `stage` with the run's `work` in its
+/// manifest, then `summary` on standard output (as JSON under `--json`, else
+/// its `text`).
+pub(crate) fn publish<T: serde::Serialize>(
+    ctx: &Ctx,
+    mut stage: crate::output::Stage,
+    files: crate::report::FileSet,
+    work: crate::work::WorkFigures,
+    summary: &T,
+    text: impl FnOnce(&T) -> String,
+) -> Result<(), HemoptError> {
+    for (name, bytes) in files {
+        stage.write(&name, &bytes)?;
+    }
+    stage.record_work(work);
+    stage.publish()?;
+    if ctx.json {
+        crate::output::stdout::emit_json(summary)
+    } else {
+        crate::output::stdout::emit(&text(summary))
+    }
+}
+
 /// Load the configuration named by `--config`, or the defaults.
 pub fn load_config(path: Option<&Path>) -> Result<Config, HemoptError> {
     match path {

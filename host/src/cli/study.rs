@@ -4,16 +4,15 @@
 //! (`docs/multifidelity.md`). Each is published into one folder as a set with
 //! its `manifest.json`.
 
-use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use clap::{Args, Subcommand};
-use serde_json::json;
 
 use super::{args, Ctx};
+use crate::cpu_time::CpuClock;
 use crate::error::HemoptError;
-use crate::output::stdout::{emit, emit_json};
-use crate::work;
+use crate::report::studies::{DutySummary, FidelitySummary, ParamsSummary};
+use crate::work::{self, WorkFigures};
 
 /// `hemopt study`.
 #[derive(Debug, Args)]
@@ -111,6 +110,7 @@ fn fidelity(
     seeds: Option<u64>,
     objective: &str,
 ) -> Result<(), HemoptError> {
+    use crate::study::fidelity::compare::{fidelity_study, FidelityStudySettings};
     let objective = crate::study::ObjectiveKind::parse("--objective", objective)?;
     let cfg = if quick {
         ctx.cfg.quick()
@@ -119,61 +119,44 @@ fn fidelity(
     };
     let default = if quick { 2 } else { 10 };
     let seeds = args::count_in("--seeds", seeds.unwrap_or(default), 1, 1000)?;
-    ctx.admit(&work::fidelity_study(&cfg, seeds, objective)?)?;
+    let w = work::fidelity_study(&cfg, seeds, objective)?;
+    ctx.admit(&w)?;
+    let clock = CpuClock::start();
     let command = format!(
         "hemopt study fidelity{} --seeds {seeds} --objective {}",
         if quick { " --quick" } else { "" },
         objective.name()
     );
-    let mut stage =
-        ctx.outputs
-            .folder("--out", out, &command, &crate::report::fidelity::names())?;
-    let settings = crate::study::fidelity::compare::FidelityStudySettings {
+    let stage = ctx
+        .outputs
+        .folder("--out", out, &command, &crate::report::fidelity::names())?;
+    let settings = FidelityStudySettings {
         objective,
         seeds,
         first_seed: cfg.reproduce.seed,
         progress: ctx.progress(),
     };
-    let study = crate::study::fidelity::compare::fidelity_study(&cfg, &settings).map_err(|e| {
+    let study = fidelity_study(&cfg, &settings).map_err(|e| {
         e.in_run(
             format!(
                 "multi-fidelity study (models No. 1, 2 and 3, the {} objective)",
                 objective.name()
             ),
             crate::study::run_up_at(&cfg),
-            crate::reproduce::hint(&cfg),
+            crate::study::hint(&cfg),
         )
     })?;
-    for (name, bytes) in crate::report::fidelity::files(&study, &command)? {
-        stage.write(&name, &bytes)?;
-    }
-    stage.publish()?;
-    if ctx.json {
-        emit_json(&json!({
-            "out": out.display().to_string(),
-            "rows": study.rows,
-            "seeds": study.seeds,
-        }))
-    } else {
-        let mut s =
-            String::from("strategy        model  mean improvement (%)  worst (%)  mean CPU (s)\n");
-        for r in &study.rows {
-            let _ = writeln!(
-                s,
-                "{:<15} {:>5}  {:>20.2}  {:>9.2}  {:>12.1}",
-                r.strategy,
-                r.model,
-                r.mean_improvement_percent,
-                r.worst_improvement_percent,
-                r.mean_cpu_s
-            );
-        }
-        let _ = writeln!(
-            s,
-            "wrote fidelity.json, fidelity.csv, fidelity.svg and fidelity.md to {}",
-            out.display()
-        );
-        emit(&s)
+    let files = crate::report::fidelity::files(&study, &command)?;
+    let work = figures(&w, &clock);
+    let summary = FidelitySummary::of(&study, out, work);
+    super::publish(ctx, stage, files, work, &summary, FidelitySummary::text)
+}
+
+/// The estimate `w` beside the CPU time `clock` has counted.
+fn figures(w: &work::Work, clock: &CpuClock) -> WorkFigures {
+    WorkFigures {
+        estimated_cpu_s: w.cpu_seconds,
+        cpu_s: clock.seconds(),
     }
 }
 
@@ -183,9 +166,11 @@ fn params(ctx: &Ctx, out: &std::path::Path, quick: bool) -> Result<(), HemoptErr
     } else {
         ctx.cfg.clone()
     };
-    ctx.admit(&work::parameter_study(&cfg)?)?;
+    let w = work::parameter_study(&cfg)?;
+    ctx.admit(&w)?;
+    let clock = CpuClock::start();
     let command = format!("hemopt study params{}", if quick { " --quick" } else { "" });
-    let mut stage = ctx
+    let stage = ctx
         .outputs
         .folder("--out", out, &command, &crate::report::fig3::names())?;
     let mut settings = crate::reproduce::study_settings(&cfg);
@@ -194,40 +179,13 @@ fn params(ctx: &Ctx, out: &std::path::Path, quick: bool) -> Result<(), HemoptErr
         e.in_run(
             "parameter study of Fig. 3 (model No. 1 at constant speeds)".into(),
             None,
-            crate::reproduce::hint(&cfg),
+            crate::study::hint(&cfg),
         )
     })?;
-    for (name, bytes) in crate::report::fig3::files(&outcome.curves, &outcome.ranking)? {
-        stage.write(&name, &bytes)?;
-    }
-    stage.publish()?;
-    let ranking = &outcome.ranking;
-    if ctx.json {
-        emit_json(&json!({
-            "out": out.display().to_string(),
-            "ranking": ranking,
-            "curves": outcome.curves,
-            "infeasible": outcome.infeasible,
-        }))
-    } else {
-        let mut s = String::new();
-        for i in &outcome.infeasible {
-            let _ = writeln!(s, "left out: {} x{}: {}", i.parameter, i.factor, i.reason);
-        }
-        let _ = writeln!(
-            s,
-            "parameter ranking (influence on the steady-state peak seat acceleration):"
-        );
-        for (k, r) in ranking.iter().enumerate() {
-            let _ = writeln!(s, "  {:>2}. {:<4} {:.3}", k + 1, r.parameter, r.influence);
-        }
-        let _ = writeln!(
-            s,
-            "wrote fig3-*.svg, fig3.csv, fig3-ranking.csv to {}",
-            out.display()
-        );
-        emit(&s)
-    }
+    let files = crate::report::fig3::files(&outcome.curves, &outcome.ranking)?;
+    let work = figures(&w, &clock);
+    let summary = ParamsSummary::of(&outcome, out, work);
+    super::publish(ctx, stage, files, work, &summary, ParamsSummary::text)
 }
 
 fn duty(
@@ -237,7 +195,7 @@ fn duty(
     seed: Option<u64>,
     budget: Option<u64>,
 ) -> Result<(), HemoptError> {
-    use crate::study::duty::{duty_study, quick_config, DutySettings};
+    use crate::study::duty::{duty_study, quick_config, stiffness_curves, DutySettings};
     let cfg = if quick {
         quick_config(&ctx.cfg)
     } else {
@@ -250,93 +208,38 @@ fn duty(
         DutySettings::full(seed)
     };
     if let Some(b) = budget {
-        settings.budget = super::args::count_in("--budget", b, 1, 1_000_000)?;
+        settings.budget = args::count_in("--budget", b, 1, 1_000_000)?;
     }
-    let searches = settings.levels.len() + 2 * crate::study::duty_models::PROBLEMS.len();
-    let runs = (searches as u64 * settings.budget) as f64;
-    ctx.admit(&work::duty_study(&cfg, &settings)?)?;
-    let mut command = format!("hemopt study duty --seed {seed}");
-    if quick {
-        command.push_str(" --quick");
-    }
-    if let Some(b) = budget {
-        let _ = write!(command, " --budget {b}");
-    }
-    let mut stage = ctx
+    let w = work::duty_study(&cfg, &settings)?;
+    ctx.admit(&w)?;
+    let clock = CpuClock::start();
+    let command = format!(
+        "hemopt study duty --seed {seed}{}{}",
+        if quick { " --quick" } else { "" },
+        budget.map_or(String::new(), |b| format!(" --budget {b}"))
+    );
+    let stage = ctx
         .outputs
         .folder("--out", out, &command, &crate::report::duty::names())?;
-    let bar = ctx
-        .progress()
-        .count("duty study (models No. 1, 2, 3)", runs as u64, "designs");
+    let searches = settings.levels.len() + 2 * crate::study::duty_models::PROBLEMS.len();
+    let bar = ctx.progress().count(
+        "duty study (models No. 1, 2, 3)",
+        searches as u64 * settings.budget,
+        "designs",
+    );
     let study = duty_study(&cfg, &settings, &bar).map_err(|e| {
         e.in_run(
             "duty study (run-up, idle, road)".into(),
             None,
-            crate::reproduce::hint(&cfg),
+            crate::study::hint(&cfg),
         )
     })?;
     drop(bar);
     let freqs = crate::dynstiff::log_frequencies(1.0, 200.0, if quick { 12 } else { 40 });
-    let curves = crate::study::duty::stiffness_curves(&cfg, &study, &[0.1, 1.0], &freqs)?;
+    let curves = stiffness_curves(&cfg, &study, &[0.1, 1.0], &freqs)?;
     let space = cfg.design_space()?;
-    for (name, bytes) in crate::report::duty::files(&cfg, &space, &study, &curves, &command)? {
-        stage.write(&name, &bytes)?;
-    }
-    stage.publish()?;
-    let row = |i: Option<usize>| {
-        i.and_then(|i| study.designs.get(i)).map(|d| {
-            let [r, i, o] = d.improvements_percent();
-            json!({"ratios": d.ratios, "runup_improvement_percent": r,
-                   "idle_improvement_percent": i, "road_improvement_percent": o,
-                   "static_deflection_mm": d.static_deflection_mm})
-        })
-    };
-    if ctx.json {
-        emit_json(&json!({
-            "out": out.display().to_string(),
-            "baseline": study.baseline,
-            "knee": row(study.knee),
-            "paper": row(study.paper),
-            "front": study.front.iter().map(|&i| row(Some(i))).collect::<Vec<_>>(),
-            "sub_problems": study.sub_problems,
-            "simulated": study.simulated,
-            "models": study.models,
-        }))
-    } else {
-        let mut s = String::new();
-        let line = |s: &mut String, name: &str, i: Option<usize>| {
-            if let Some(d) = i.and_then(|i| study.designs.get(i)) {
-                let [r, i, o] = d.improvements_percent();
-                let _ =
-                    writeln!(
-                    s,
-                    "{name:<28} run-up {r:>6.1} %  idle {i:>6.1} %  road {o:>6.1} %  (ratios {})",
-                    d.ratios.iter().map(|v| format!("{v:.3}")).collect::<Vec<_>>().join(", ")
-                );
-            }
-        };
-        line(&mut s, "paper-style optimum:", study.paper);
-        line(&mut s, "knee of the front:", study.knee);
-        for r in &study.models {
-            if r.model == 1 {
-                continue;
-            }
-            let _ = writeln!(
-                s,
-                "model No. {} on the {} problem {}",
-                r.model,
-                r.problem,
-                crate::report::duty_models::verdict(r)
-            );
-        }
-        let _ = writeln!(
-            s,
-            "{} designs on the front of {} simulated in model No. 1; wrote {} to {}",
-            study.front.len(),
-            study.simulated,
-            crate::report::duty::names().join(", "),
-            out.display()
-        );
-        emit(&s)
-    }
+    let files = crate::report::duty::files(&cfg, &space, &study, &curves, &command)?;
+    let work = figures(&w, &clock);
+    let summary = DutySummary::of(&study, out, work);
+    super::publish(ctx, stage, files, work, &summary, DutySummary::text)
 }

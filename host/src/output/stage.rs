@@ -84,6 +84,8 @@ pub struct Stage {
     created: Vec<(PathBuf, Token)>,
     /// Staged files: name and size.
     staged: Vec<(String, u64)>,
+    /// The run's estimated and measured work, for the manifest.
+    work: Option<crate::work::WorkFigures>,
     done: bool,
     /// The locks of the destinations, released last on success and first on
     /// failure.
@@ -128,6 +130,7 @@ impl Stage {
             staging: None,
             created: Vec::new(),
             staged: Vec::new(),
+            work: None,
             done: false,
             locks: Vec::new(),
         }
@@ -287,6 +290,11 @@ impl Stage {
         self.staged.push((name.to_string(), bytes));
     }
 
+    /// Record the run's estimated and measured work in the manifest (a folder's).
+    pub fn record_work(&mut self, work: crate::work::WorkFigures) {
+        self.work = Some(work);
+    }
+
     /// Stage the file `name` with the contents `bytes`.
     pub fn write(&mut self, name: &str, bytes: &[u8]) -> Result<(), HemoptError> {
         let dest = self.destination(name);
@@ -304,12 +312,15 @@ impl Stage {
             .iter()
             .map(|(n, b)| serde_json::json!({"name": n, "bytes": b}))
             .collect();
-        let doc = serde_json::json!({
+        let mut doc = serde_json::json!({
             "hemopt": env!("CARGO_PKG_VERSION"),
             "command": command,
             "complete": true,
             "files": files,
         });
+        if let (Some(w), Some(o)) = (&self.work, doc.as_object_mut()) {
+            o.insert("work".into(), serde_json::json!(w));
+        }
         let mut text = serde_json::to_string_pretty(&doc).unwrap_or_default();
         text.push('\n');
         text.into_bytes()

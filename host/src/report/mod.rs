@@ -17,6 +17,8 @@
 //!   stiffness of its designs, the report) and, in [`duty_models`], the paper's
 //!   question under every duty;
 //! - [`fidelity`]: the multi-fidelity study (JSON, CSV, SVG, Markdown);
+//! - [`studies`]: what the study commands and `reproduce` print (a typed
+//!   summary and its text);
 //! - [`csv`]: CSV documents of numbers;
 //! - [`reproduction_files`]: every document of `hemopt reproduce` as one set.
 
@@ -33,6 +35,7 @@ pub mod fig4;
 pub mod fit;
 pub mod markdown;
 pub mod optimization;
+pub mod studies;
 pub mod table1;
 
 use crate::config::Config;
