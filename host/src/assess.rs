@@ -15,12 +15,12 @@ use serde::Serialize;
 use hemopt_core::objective::improvement_percent;
 
 use crate::config::{Config, DesignPoint};
+use crate::cpu_time::WorkFigures;
 use crate::design::{describe, DesignVariable};
-use crate::error::{design_context, HemoptError, SpeedAt};
+use crate::error::{HemoptError, SpeedAt};
 use crate::models::{self, base, Measures, ModelKind, MountMotion};
 use crate::modes::StaticCheck;
 use crate::scenario::{Duty, Scenario};
-use crate::work::WorkFigures;
 
 /// One mount's relative motion against the baseline's.
 #[derive(Debug, Clone, Serialize, PartialEq)]
@@ -208,7 +208,7 @@ pub fn assess(
                 "model No. {}, duty {}, {}",
                 kind.number(),
                 duty.name(),
-                design_context(&space, &d.ratios())
+                space.context(&d.ratios())
             ),
             s.engine_on().then_some(SpeedAt(*s.profile())),
             crate::study::hint(cfg),

@@ -6,6 +6,7 @@
 //! ([`thread_cpu_seconds`], from `/proc/thread-self/schedstat`, in ns) meters
 //! one job among others running at the same time.
 
+use serde::Serialize;
 use std::time::Instant;
 
 /// Clock ticks per second of `/proc/self/stat` (`USER_HZ`, fixed by the
@@ -108,4 +109,13 @@ mod tests {
         let c = thread_cpu_seconds().unwrap();
         assert!(c - b < 0.02, "50 ms of sleep showed {} s", c - b);
     }
+}
+
+/// A run's estimated and measured cost, as the commands record it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct WorkFigures {
+    /// The estimate the run was admitted with (CPU seconds).
+    pub estimated_cpu_s: f64,
+    /// The process's CPU time it took (s).
+    pub cpu_s: f64,
 }

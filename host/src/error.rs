@@ -340,13 +340,6 @@ fn key_at(text: &str, line_no: usize) -> Option<String> {
     })
 }
 
-/// `K_r,C_1,I_i,R_i,C_b = 0.6, 1.4, 0.7, 1.6, 0.8`: a design in the user's terms.
-pub fn design_context(space: &crate::config::DesignSpace, ratios: &[f64]) -> String {
-    let names = space.symbols();
-    let values: Vec<String> = ratios.iter().map(|&r| bound(r)).collect();
-    format!("design {names} = {}", values.join(", "))
-}
-
 /// What to change when an integration fails, in the configuration's words.
 pub fn integrator_hint(fixed_step: bool, rtol: f64, h_max_s: f64, rk4_step_s: f64) -> String {
     if fixed_step {

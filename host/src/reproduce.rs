@@ -11,7 +11,7 @@ use serde::Serialize;
 
 use crate::config::{Config, DesignSpace};
 use crate::cpu_time::CpuClock;
-use crate::error::{design_context, HemoptError};
+use crate::error::HemoptError;
 use crate::models::{ModelKind, MODELS};
 use crate::plan::{ObjectiveKind, Plan};
 use crate::progress::{Bar, Progress};
@@ -248,7 +248,7 @@ fn model_part(
         e.in_run(
             format!(
                 "optimizing model No. {m} (baseline design {})",
-                design_context(space, &space.baseline().ratios())
+                space.context(&space.baseline().ratios())
             ),
             run_up_at(cfg),
             hint(cfg),
@@ -309,7 +309,7 @@ fn fig4_curve(
         })
         .map_err(|e| {
             e.in_run(
-                format!("Fig. 4, model No. 1, {}", design_context(space, x)),
+                format!("Fig. 4, model No. 1, {}", space.context(x)),
                 run_up_at(cfg),
                 hint(cfg),
             )

@@ -18,7 +18,7 @@
 //!
 //! On a road, models No. 2 and No. 3 feel it through their base, which moves as
 //! model No. 1's body did on the same road with the baseline mounts
-//! ([`crate::models::base`]); a scenario carries that record once it is made
+//! (recorded by `models::base`); a scenario carries that record once it is made
 //! ([`Scenario::with_base`]).
 
 use std::sync::Arc;
@@ -31,8 +31,8 @@ use serde::Serialize;
 
 use crate::config::Config;
 use crate::error::HemoptError;
-use crate::models::base::BodyBase;
 use crate::road::Road;
+use crate::vehicle::base::BodyBase;
 
 /// A duty of the mount.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]

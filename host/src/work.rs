@@ -21,8 +21,6 @@
 //! beside the CPU time it took (`"work": {"estimated_cpu_s", "cpu_s"}`);
 //! `docs/performance.md` tabulates the two.
 
-use serde::Serialize;
-
 use crate::config::{Config, Method};
 use crate::error::num;
 use crate::models::ModelKind;
@@ -32,14 +30,7 @@ mod studies;
 
 pub use studies::*;
 
-/// A run's estimated and measured cost, as the commands record it.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct WorkFigures {
-    /// The estimate the run was admitted with (CPU seconds).
-    pub estimated_cpu_s: f64,
-    /// The process's CPU time it took (s).
-    pub cpu_s: f64,
-}
+pub use crate::cpu_time::WorkFigures;
 
 /// A run's estimated work.
 #[derive(Debug, Clone, PartialEq)]

@@ -139,7 +139,7 @@ pub(crate) fn publish<T: serde::Serialize>(
     ctx: &Ctx,
     mut stage: crate::output::Stage,
     files: crate::report::FileSet,
-    work: crate::work::WorkFigures,
+    work: crate::cpu_time::WorkFigures,
     summary: &T,
     text: impl FnOnce(&T) -> String,
 ) -> Result<(), HemoptError> {

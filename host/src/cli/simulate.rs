@@ -8,7 +8,7 @@ use hemopt_core::excitation::SpeedProfile;
 use serde_json::json;
 
 use super::{args, Ctx};
-use crate::error::{bound, design_context, num, HemoptError, SpeedAt};
+use crate::error::{bound, num, HemoptError, SpeedAt};
 use crate::models::{self, base, sample};
 use crate::output::stdout::{emit, emit_json};
 use crate::scenario::{Duty, Scenario};
@@ -107,7 +107,7 @@ pub fn run(ctx: &Ctx, a: &SimulateArgs) -> Result<(), HemoptError> {
                 "model No. {}, {}, {}",
                 kind.number(),
                 name,
-                design_context(&space, &design.ratios())
+                space.context(&design.ratios())
             ),
             at,
             crate::study::hint(cfg),

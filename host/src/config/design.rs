@@ -268,6 +268,12 @@ impl DesignSpace {
                 .zip(ratios)
                 .all(|(v, &r)| r >= v.lower && r <= v.upper)
     }
+    /// `design K_r,C_1,I_i,R_i,C_b = 0.6, 1.4, 0.7, 1.6, 0.8`: the design of
+    /// `ratios` in the user's terms, for a message.
+    pub fn context(&self, ratios: &[f64]) -> String {
+        let values: Vec<String> = ratios.iter().map(|&r| bound(r)).collect();
+        format!("design {} = {}", self.symbols(), values.join(", "))
+    }
     /// `K_r,C_1,I_i,R_i,C_b`: the symbols, in order.
     pub fn symbols(&self) -> String {
         let s: Vec<&str> = self.vars.iter().map(|v| v.spec.symbol).collect();

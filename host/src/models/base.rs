@@ -19,15 +19,7 @@ use crate::vehicle::base::BaseMaps;
 use crate::vehicle::full::{FULL_STATES, FULL_STATE_NAMES};
 use crate::vehicle::VehicleSolve;
 
-/// Model No. 1's body on a road and the maps that carry it to models No. 2 and
-/// No. 3.
-#[derive(Debug, Clone)]
-pub struct BodyBase {
-    /// The body's motion.
-    pub motion: Arc<BodyMotion>,
-    /// The maps to model No. 2's mounts and model No. 3's mount.
-    pub maps: BaseMaps,
-}
+pub use crate::vehicle::base::BodyBase;
 
 /// Record model No. 1's body under `scenario` with the baseline design.
 pub fn record(cfg: &Config, scenario: &Scenario) -> Result<BodyBase, HemoptError> {

@@ -85,7 +85,7 @@ pub struct Stage {
     /// Staged files: name and size.
     staged: Vec<(String, u64)>,
     /// The run's estimated and measured work, for the manifest.
-    work: Option<crate::work::WorkFigures>,
+    work: Option<crate::cpu_time::WorkFigures>,
     done: bool,
     /// The locks of the destinations, released last on success and first on
     /// failure.
@@ -291,7 +291,7 @@ impl Stage {
     }
 
     /// Record the run's estimated and measured work in the manifest (a folder's).
-    pub fn record_work(&mut self, work: crate::work::WorkFigures) {
+    pub fn record_work(&mut self, work: crate::cpu_time::WorkFigures) {
         self.work = Some(work);
     }
 

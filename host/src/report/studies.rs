@@ -6,13 +6,13 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
+use crate::cpu_time::WorkFigures;
 use crate::plan::{DutyBaseline, DutyDesign};
 use crate::reproduce::{Reproduction, Table1};
 use crate::study::duty::{DutyStudy, SubProblem};
 use crate::study::duty_models::ModelOutcome;
 use crate::study::fidelity::compare::{FidelityRow, FidelityStudy};
 use crate::study::{Infeasible, Influence, StudyCurve, StudyOutcome};
-use crate::work::WorkFigures;
 
 /// `hemopt study params`.
 #[derive(Debug, Serialize)]

@@ -23,7 +23,7 @@ use std::sync::Mutex;
 
 use serde::Serialize;
 
-use super::duty::{measure, search_level, Memo};
+use super::duty_search::{measure, search_level, Memo};
 use crate::constrained::{decode, Decoded};
 use crate::error::HemoptError;
 use crate::models::ModelKind;

@@ -11,6 +11,7 @@
 
 pub mod duty;
 pub mod duty_models;
+pub mod duty_search;
 pub mod fidelity;
 pub mod optimization;
 pub mod params;
@@ -29,7 +30,7 @@ pub use steady::{steady_peak, SteadyPeak, SteadySettings};
 use serde::Serialize;
 
 use crate::config::{Config, Method};
-use crate::error::{design_context, integrator_hint, HemoptError, SpeedAt};
+use crate::error::{integrator_hint, HemoptError, SpeedAt};
 use crate::plan::Plan;
 use crate::progress::Bar;
 use crate::search::{search, Found, Problem, SearchOptions};
@@ -59,7 +60,7 @@ pub fn transferred_value(plan: &Plan, from: u8, ratios: &[f64]) -> Result<f64, H
             format!(
                 "model No. {} with the design of model No. {from}, {}",
                 plan.kind().number(),
-                design_context(plan.space(), ratios)
+                plan.space().context(ratios)
             ),
             run_up_at(plan.cfg()),
             hint(plan.cfg()),

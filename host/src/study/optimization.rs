@@ -9,13 +9,13 @@ use serde::Serialize;
 use super::fidelity::{multi_fidelity, FidelityOptions, FidelityRun};
 use super::{optimize, ObjectiveKind, OptimizeReport};
 use crate::config::Config;
+use crate::cpu_time::WorkFigures;
 use crate::design::{bound_notes, describe};
-use crate::error::{design_context, HemoptError, SpeedAt};
+use crate::error::{HemoptError, SpeedAt};
 use crate::models::ModelKind;
 use crate::modes::StaticCheck;
 use crate::plan::Plan;
 use crate::progress::Progress;
-use crate::work::WorkFigures;
 
 /// How to optimize.
 #[derive(Debug, Clone)]
@@ -74,7 +74,7 @@ pub fn optimization(
         e.in_run(
             format!(
                 "{what} (baseline {})",
-                design_context(&space, &space.baseline().ratios())
+                space.context(&space.baseline().ratios())
             ),
             cfg.run_up.profile().ok().map(SpeedAt),
             super::hint(cfg),

@@ -33,6 +33,16 @@ use crate::road::body::{BodyMotion, BODY_DOF};
 /// Engine coordinates.
 const ENGINE_DOF: usize = 6;
 
+/// Model No. 1's body on a road and the maps that carry it to models No. 2 and
+/// No. 3 (recorded by `models::base::record`).
+#[derive(Debug, Clone)]
+pub struct BodyBase {
+    /// The body's motion.
+    pub motion: Arc<BodyMotion>,
+    /// The maps to model No. 2's mounts and model No. 3's mount.
+    pub maps: BaseMaps,
+}
+
 /// How the body's motion reaches the base of models No. 2 and No. 3.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BaseMaps {
