@@ -9,12 +9,12 @@ use hemopt_core::excitation::OrderCoeffs;
 use hemopt_core::hem::{Design, HemParams};
 use hemopt_core::single::SingleMount;
 
-use super::base::BodyBase;
 use crate::config::Config;
 use crate::engine::EngineCoefficients;
 use crate::error::HemoptError;
 use crate::road::WheelInput;
 use crate::scenario::Scenario;
+use crate::vehicle::base::BodyBase;
 use crate::vehicle::base::VerticalBase;
 use crate::vehicle::full::FullVehicleModel;
 use crate::vehicle::powertrain::PowertrainModel;

@@ -25,8 +25,7 @@ use hemopt_core::single::BaseMotion;
 use super::algebra::invert;
 use super::config::VehicleConfig;
 use super::dynamics::Dynamics;
-use super::full::FULL_BODY;
-use super::structure::{RubberScale, Structure};
+use super::structure::{RubberScale, Structure, FULL_BODY};
 use super::{VehicleError, MOUNTS};
 use crate::road::body::{BodyMotion, BODY_DOF};
 

@@ -26,8 +26,7 @@ use std::sync::Arc;
 
 /// Mechanical degrees of freedom of model No. 1.
 pub const FULL_DOF: usize = 13;
-/// The first of the body's coordinates (heave, roll, pitch) in `q`.
-pub const FULL_BODY: usize = 6;
+pub use super::structure::FULL_BODY;
 /// States of model No. 1: 26 mechanical + 3 × 7 fluid.
 pub const FULL_STATES: usize = 2 * FULL_DOF + FLUID_STATES;
 

@@ -36,6 +36,10 @@ impl RubberScale {
     }
 }
 
+/// The first of the body's coordinates (heave, roll, pitch) in model No. 1's
+/// `q`, after the engine's six ([`Structure::full`]).
+pub const FULL_BODY: usize = 6;
+
 /// Geometry and rubber of one mount in the mechanical coordinates.
 #[derive(Debug, Clone)]
 pub struct MountLink {
