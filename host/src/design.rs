@@ -65,7 +65,7 @@ pub fn describe(
             let spec = v.spec;
             // In models No. 1 and 2 the K_r and C_r ratios scale each mount's
             // rubber per direction: no single value.
-            let per_mount = VEHICLE_RUBBER_KEYS.contains(&spec.name) && kind != ModelKind::Single;
+            let per_mount = VEHICLE_RUBBER_KEYS.contains(&spec.name) && kind.has_vehicle_mounts();
             // On a bound: within its tolerance of it, inside the box (a ratio
             // outside the box sits on no bound).
             let near = |b: f64| (ratio - b).abs() <= ON_BOUND * b.abs();
@@ -116,7 +116,7 @@ pub fn bound_notes(vars: &[DesignVariable]) -> Vec<String> {
 /// Refuse a configuration that changes a `[hem]` value model `kind` does not
 /// use, saying where that model's value is set.
 pub fn check_applies(cfg: &Config, kind: ModelKind) -> Result<(), HemoptError> {
-    if kind == ModelKind::Single {
+    if !kind.has_vehicle_mounts() {
         return Ok(());
     }
     let default = HemConfig::default();

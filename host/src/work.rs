@@ -10,11 +10,11 @@
 //!
 //! - the sample rate (each sample ends a step),
 //! - `1 / h_max` (adaptive methods) or `1 / rk4_step_s` (RK4),
-//! - the rate the tolerance asks for: a measured rate at `rtol = 1e-4` that grows
-//!   with the engine speed driving the model and with the road under it, scaled
-//!   by `(1e-4 / rtol)^(1/3)` (the error estimate of the Rosenbrock methods is of
-//!   order 3); for the explicit Dormand–Prince, the stability limit of the stiff
-//!   fluid states.
+//! - the rate the tolerance asks for: a rate measured at `rtol = 1e-4` at the
+//!   engine speed driving the model (a table over speed) or, when larger, the
+//!   road's under it, scaled by `(1e-4 / rtol)^(1/3)` (the error estimate of the
+//!   Rosenbrock methods is of order 3); for the explicit Dormand–Prince, the
+//!   stability limit of the stiff fluid states.
 //!
 //! The runs of the studies and searches (`studies.rs`) are the plans' own
 //! scenarios counted as the studies run them. Each command records the estimate
@@ -119,19 +119,43 @@ pub(crate) fn cpu_time(s: f64) -> String {
     }
 }
 
+/// The engine speeds of [`ROSENBROCK_RATE`] (rpm).
+pub const RATE_RPM: [f64; 6] = [500.0, 1000.0, 2000.0, 3000.0, 4000.0, 6000.0];
+
 /// Integrator steps per simulated second of each model, Rosenbrock 2(3) at
-/// `rtol = atol_frac = 1e-4` and the default mount, as a function of what the
-/// run excites: `base + per_krpm · rpm/1000` with eq. (11) driving the engine at
-/// `rpm`, plus `road` with model No. 1's tyres (or models No. 2 and No. 3's
-/// base) on the road. Measured on the reference machine
+/// `rtol = atol_frac = 1e-4`, with eq. (11) driving the engine at each speed of
+/// [`RATE_RPM`]: the mean over the baseline and four corners of the design box.
+/// Measured on the reference machine
 /// (`cargo run --release -p hemopt --example work_calibration`,
 /// `docs/performance.md`), models No. 1, 2, 3.
-const ROSENBROCK_RATE: [[f64; 3]; 3] = [
-    // base, per_krpm, road
-    [1_000.0, 2_100.0, 1_000.0],
-    [1_000.0, 2_200.0, 1_000.0],
-    [800.0, 1_800.0, 500.0],
+const ROSENBROCK_RATE: [[f64; 6]; 3] = [
+    [5_400.0, 6_100.0, 7_500.0, 8_900.0, 10_200.0, 12_900.0],
+    [5_500.0, 6_300.0, 7_700.0, 9_200.0, 10_700.0, 13_600.0],
+    [3_900.0, 4_800.0, 6_400.0, 8_000.0, 9_600.0, 12_900.0],
 ];
+
+/// Steps per simulated second with the road under model No. 1 (models No. 2
+/// and No. 3 on its body) and the engine off, measured as [`ROSENBROCK_RATE`].
+const ROAD_RATE: [f64; 3] = [4_000.0, 4_000.0, 3_000.0];
+
+/// The rate of the table at `rpm`: linear between its speeds, the first below
+/// them, proportional to the speed above them.
+fn table_rate(row: &[f64; 6], rpm: f64) -> f64 {
+    let last = RATE_RPM.len() - 1;
+    if rpm <= RATE_RPM[0] {
+        return row[0];
+    }
+    if rpm >= RATE_RPM[last] {
+        return row[last] * rpm / RATE_RPM[last];
+    }
+    let k = RATE_RPM
+        .iter()
+        .position(|&r| r >= rpm)
+        .unwrap_or(last)
+        .max(1);
+    let (r0, r1) = (RATE_RPM[k - 1], RATE_RPM[k]);
+    row[k - 1] + (row[k] - row[k - 1]) * (rpm - r0) / (r1 - r0)
+}
 
 /// Steps per simulated second of Dormand–Prince 5(4), limited by the
 /// stability of the stiff fluid states rather than by the tolerance (measured
@@ -147,14 +171,6 @@ const STEP_COST: [[f64; 3]; 4] = [
     [5.0e-6, 3.9e-6, 1.1e-6],
 ];
 
-fn model_index(kind: ModelKind) -> usize {
-    match kind {
-        ModelKind::Full => 0,
-        ModelKind::Powertrain => 1,
-        ModelKind::Single => 2,
-    }
-}
-
 /// Pieces of a run over which its step rate is taken as constant.
 const PIECES: usize = 64;
 
@@ -164,7 +180,7 @@ pub fn run_steps(cfg: &Config, kind: ModelKind, scenario: &Scenario) -> (f64, St
     let ic = &cfg.integrator;
     let fs = scenario.window().sample_rate_hz();
     let t_end = scenario.seconds();
-    let k = model_index(kind);
+    let k = kind.index();
     match ic.method {
         Method::Rk4 => {
             // Each sample interval is cut into whole steps of at most rk4_step_s.
@@ -188,14 +204,15 @@ pub fn run_steps(cfg: &Config, kind: ModelKind, scenario: &Scenario) -> (f64, St
         }
         Method::Rosenbrock23 | Method::Rodas4 => {}
     }
-    let [base, per_krpm, road] = ROSENBROCK_RATE
+    let row = ROSENBROCK_RATE
         .get(k)
         .copied()
-        .unwrap_or([f64::INFINITY; 3]);
+        .unwrap_or([f64::INFINITY; 6]);
+    let road = ROAD_RATE.get(k).copied().unwrap_or(f64::INFINITY);
     // The error is weighed against atol + rtol·|y|: the looser of the two sets
     // the step (the error estimate of both Rosenbrock methods is of order 3).
     let tol_scale = (1e-4 / ic.rtol.max(ic.atol_frac)).powf(1.0 / 3.0);
-    let on_road = if scenario.road().is_some() { road } else { 0.0 };
+    let on_road = scenario.road().is_some();
     let h_rate = 1.0 / ic.h_max_s;
     let dt = t_end / PIECES as f64;
     let (mut steps, mut by_tol, mut by_h) = (0.0, 0.0, 0.0);
@@ -206,7 +223,13 @@ pub fn run_steps(cfg: &Config, kind: ModelKind, scenario: &Scenario) -> (f64, St
         } else {
             0.0
         };
-        let tol_rate = (base + per_krpm * rpm / 1000.0 + on_road) * tol_scale;
+        // The engine's forcing sets the rate; on the road, the road does too.
+        let engine = if rpm > 0.0 {
+            table_rate(&row, rpm)
+        } else {
+            0.0
+        };
+        let tol_rate = engine.max(if on_road { road } else { 0.0 }) * tol_scale;
         let rate = tol_rate.max(fs).max(h_rate);
         if rate == tol_rate {
             by_tol += dt;
@@ -247,7 +270,7 @@ pub fn step_cost(cfg: &Config, kind: ModelKind) -> f64 {
     };
     STEP_COST
         .get(row)
-        .and_then(|r| r.get(model_index(kind)))
+        .and_then(|r| r.get(kind.index()))
         .copied()
         .unwrap_or(f64::INFINITY)
 }

@@ -28,7 +28,7 @@ pub struct DesignConfig {
     /// `[hem]` keys of the design variables, in the order of every ratio array.
     pub variables: Vec<String>,
     /// Bounds `[lower, upper]` on the ratio of a variable (default `[0.5, 2]`).
-    #[serde(deserialize_with = "super::exact::map_of_arrays")]
+    #[serde(deserialize_with = "crate::exact::map_of_arrays")]
     pub bounds: BTreeMap<String, [f64; 2]>,
 }
 

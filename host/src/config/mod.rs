@@ -5,8 +5,6 @@
 //! refused. [`Config::validate`] checks every field and names the first bad one.
 //!
 //! - `commented`: the configuration as TOML with a comment on every key;
-//! - `exact`: fixed-length arrays read exactly (a longer or shorter TOML array
-//!   refused, never cut);
 //! - [`design`]: the `[design]` table, the design variables and their bounds;
 //! - [`hem`]: the `[hem]` table, read, written, commented and documented through
 //!   the core's one list of the mount's parameters;
@@ -22,7 +20,6 @@ use crate::error::HemoptError;
 
 mod commented;
 pub mod design;
-pub(crate) mod exact;
 pub mod hem;
 mod idle;
 

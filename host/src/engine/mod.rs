@@ -147,7 +147,7 @@ pub struct EngineConfig {
     /// Sense in which the crank turns.
     pub crank_rotation: CrankRotation,
     /// Crank centre relative to the engine CG, NVHteam frame (m).
-    #[serde(deserialize_with = "crate::config::exact::array")]
+    #[serde(deserialize_with = "crate::exact::array")]
     pub crank_centre_m: [f64; 3],
     /// The cylinders.
     pub cylinders: Vec<CylinderConfig>,

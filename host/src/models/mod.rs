@@ -67,6 +67,10 @@ impl ModelKind {
             }),
         }
     }
+    /// Its place in [`MODELS`] (0, 1, 2): an index into per-model tables.
+    pub fn index(self) -> usize {
+        usize::from(self.number() - 1)
+    }
     /// The paper's number.
     pub fn number(self) -> u8 {
         match self {

@@ -182,10 +182,9 @@ pub fn check_model(
     kind: crate::models::ModelKind,
     design: &dyn Design<f64>,
 ) -> Result<Option<StaticCheck>, VehicleError> {
-    match kind {
-        crate::models::ModelKind::Single => Ok(None),
-        crate::models::ModelKind::Powertrain | crate::models::ModelKind::Full => {
-            static_check(&cfg.vehicle, design, STANDARD_GRAVITY).map(Some)
-        }
+    if kind.has_vehicle_mounts() {
+        static_check(&cfg.vehicle, design, STANDARD_GRAVITY).map(Some)
+    } else {
+        Ok(None)
     }
 }

@@ -100,10 +100,10 @@ pub struct PowertrainConfig {
     /// Engine mass (kg). Source: NVHteam `Hydraulic/InputParameters.m` (baseline §3.1).
     pub mass_kg: f64,
     /// Inertia tensor about the engine CG, NVHteam frame (kg·m²). Source: §3.1.
-    #[serde(deserialize_with = "crate::config::exact::matrix")]
+    #[serde(deserialize_with = "crate::exact::matrix")]
     pub inertia_kg_m2: [[f64; 3]; 3],
     /// The three mounts.
-    #[serde(deserialize_with = "crate::config::exact::array")]
+    #[serde(deserialize_with = "crate::exact::array")]
     pub mounts: [MountConfig; 3],
 }
 
@@ -122,13 +122,13 @@ pub struct MountConfig {
     #[serde(default)]
     pub name: String,
     /// Mount point relative to the engine CG, NVHteam frame (m).
-    #[serde(deserialize_with = "crate::config::exact::array")]
+    #[serde(deserialize_with = "crate::exact::array")]
     pub position_m: [f64; 3],
     /// Rubber stiffness along NVHteam x, y, z (N/m); scaled by the design ratio K_r.
-    #[serde(deserialize_with = "crate::config::exact::array")]
+    #[serde(deserialize_with = "crate::exact::array")]
     pub stiffness_n_per_m: [f64; 3],
     /// Rubber damping along NVHteam x, y, z (N·s/m).
-    #[serde(deserialize_with = "crate::config::exact::array")]
+    #[serde(deserialize_with = "crate::exact::array")]
     pub damping_n_s_per_m: [f64; 3],
     /// Angle α of the mount axis to the paper's y axis (longitudinal) in the
     /// paper's x–y (vertical–longitudinal) plane (deg); 90 = vertical. Estimate.
@@ -262,10 +262,10 @@ pub struct BodyConfig {
     pub pitch_inertia_kg_m2: f64,
     /// Engine CG relative to the body CG, NVHteam frame (m). Source: §2.1 (the code's
     /// signs; the lateral sign is doubtful, §6).
-    #[serde(deserialize_with = "crate::config::exact::array")]
+    #[serde(deserialize_with = "crate::exact::array")]
     pub engine_cg_m: [f64; 3],
     /// Driver-seat point relative to the body CG, NVHteam frame (m). Estimate (§2.3).
-    #[serde(deserialize_with = "crate::config::exact::array")]
+    #[serde(deserialize_with = "crate::exact::array")]
     pub seat_m: [f64; 3],
 }
 
