@@ -1,5 +1,5 @@
 //! Natural frequencies of models No. 1 and No. 2 against baseline §5.2/§5.3, and
-//! the static mount loads of §5.2.
+//! the static mount loads of §5.2; what a reader gets named and given in ISO 8855.
 
 #![allow(clippy::unwrap_used, clippy::panic)]
 
@@ -61,9 +61,17 @@ fn full_vehicle_rubber_only_modes_match_the_baseline_within_ten_percent() {
             .unwrap_or_else(|| panic!("no mode dominated by {name}\n{}", show(&m)))
             .frequency_hz
     };
-    assert!(within(find("body heave"), 1.35, 0.10), "{}", show(&m));
-    assert!(within(find("body pitch"), 1.87, 0.10), "{}", show(&m));
-    assert!(within(find("body roll"), 1.94, 0.10), "{}", show(&m));
+    assert!(within(find("body heave (z)"), 1.35, 0.10), "{}", show(&m));
+    assert!(
+        within(find("body pitch (about y)"), 1.87, 0.10),
+        "{}",
+        show(&m)
+    );
+    assert!(
+        within(find("body roll (about x)"), 1.94, 0.10),
+        "{}",
+        show(&m)
+    );
     let hops: Vec<f64> = m
         .iter()
         .filter(|x| x.participation[0].0.starts_with("wheel hop"))
@@ -121,7 +129,8 @@ fn static_mount_loads_match_the_baseline() {
     }
     let total: f64 = s.mount_loads_n.iter().sum();
     assert!((total - 139.5 * 9.81).abs() < 1e-6 * total);
-    assert!(within(-s.engine[0], 2.0e-3, 0.05), "sag {}", s.engine[0]);
+    // ISO 8855: the sag is along z (up), negative.
+    assert!(within(-s.engine[2], 2.0e-3, 0.05), "sag {}", s.engine[2]);
 }
 
 #[test]
@@ -177,5 +186,62 @@ fn the_static_check_is_linear_in_the_rubber_and_the_torque() {
         !static_check(&cfg, &DesignRatios::baseline(), 9.81)
             .unwrap()
             .feasible
+    );
+}
+
+/// The modes' coordinates and the static displacements in ISO 8855 (x forward,
+/// y left, z up): the fore-aft and lateral rigid modes of model No. 2 named by
+/// x and y, the drive torque about the crank axis (lateral: ISO y) turning the
+/// engine mostly about y.
+#[test]
+fn what_a_reader_gets_is_in_iso_8855() {
+    let m = modes(
+        ModelKind::Powertrain,
+        &VehicleConfig::default(),
+        &hem(),
+        FluidTreatment::RubberOnly,
+    )
+    .unwrap();
+    assert_eq!(
+        m[0].participation[0].0,
+        "engine fore-aft (x)",
+        "{}",
+        show(&m)
+    );
+    assert_eq!(
+        m[1].participation[0].0,
+        "engine lateral (y)",
+        "{}",
+        show(&m)
+    );
+    let full = modes(
+        ModelKind::Full,
+        &VehicleConfig::default(),
+        &hem(),
+        FluidTreatment::RubberOnly,
+    )
+    .unwrap();
+    for mode in m.iter().chain(&full) {
+        assert!(!mode.description.contains('θ'), "{}", mode.description);
+        for (name, _) in &mode.participation {
+            assert!(
+                name.ends_with("(x)")
+                    || name.ends_with("(y)")
+                    || name.ends_with("(z)")
+                    || name.contains("(about ")
+                    || name.starts_with("wheel hop"),
+                "{name}"
+            );
+        }
+    }
+    let mut cfg = VehicleConfig::default();
+    cfg.static_check.drive_torque_n_m = 500.0;
+    let c = hemopt::modes::static_check(&cfg, &DesignRatios::baseline(), 9.81).unwrap();
+    let turn: Vec<f64> = (3..6)
+        .map(|k| (c.cases[1].engine[k] - c.cases[0].engine[k]).abs())
+        .collect();
+    assert!(
+        turn[1] > turn[0] && turn[1] > turn[2],
+        "roll, pitch, yaw {turn:?}"
     );
 }

@@ -228,8 +228,11 @@ impl Plant<FULL_STATES> for FullVehicleModel {
     }
     fn sample(&self, t: f64, y: &[f64; FULL_STATES]) -> Sample {
         let road = self.road_inputs(t).map_or([0.0; 4], |r| r.map(|w| w.0));
+        // Roll and pitch in ISO 8855 (the model's θ_sy, θ_sz are the paper's).
+        let [heave, theta_y, theta_z] = self.body_position(y);
+        let [roll, pitch, _] = crate::vehicle::frame::paper_to_iso([0.0, theta_y, theta_z]);
         Sample {
-            body: self.body_position(y),
+            body: [heave, roll, pitch],
             road_m: road,
             ..vehicle_sample(self, t, y, self.seat_acceleration(y))
         }

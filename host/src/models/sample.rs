@@ -31,7 +31,9 @@ pub struct Sample {
     pub compressions_m: [f64; MOUNTS],
     /// The engine's vertical displacement (m; model No. 3: the mass's, upward).
     pub engine_vertical_m: f64,
-    /// Model No. 1's body heave (m), roll and pitch (rad).
+    /// Model No. 1's body heave (m), roll and pitch (rad) in ISO 8855: roll
+    /// about x (forward) positive right side down, pitch about y (left)
+    /// positive nose down.
     pub body: [f64; 3],
     /// Model No. 1's road under each wheel (m), front-left, rear-left,
     /// rear-right, front-right.

@@ -12,7 +12,7 @@
 //! the damped frequency `ω_d/2π` and the damping ratio `ζ = −σ/|λ|`; its energy
 //! shares are those of the time-averaged energy of the real motion
 //! `Re(φ e^{λt})`: `E(Re φ) + E(Im φ)` for the quadratic energy `E` of the model
-//! (kinetic per coordinate, the fluid of each mount).
+//! (kinetic per coordinate, named in ISO 8855; the fluid of each mount).
 
 use hemopt_core::excitation::SpeedProfile;
 use hemopt_core::hem::Design;
@@ -23,6 +23,7 @@ use crate::config::{Config, DecouplerKind};
 use crate::error::HemoptError;
 use crate::models::{self, ModelKind};
 use crate::vehicle::dynamics::{fluid_energy, Dynamics};
+use crate::vehicle::frame::iso_name;
 use crate::vehicle::VehicleSystem;
 
 /// Which linearization of the decoupler.
@@ -244,7 +245,7 @@ fn describe(d: &Dynamics, re: &[f64], im: &[f64], lambda: Complex<f64>) -> Dampe
         d.st.dof_names
             .iter()
             .enumerate()
-            .map(|(k, name)| (name.to_string(), kinetic(re, k) + kinetic(im, k)))
+            .map(|(k, name)| (iso_name(name).to_string(), kinetic(re, k) + kinetic(im, k)))
             .collect();
     let mut fl: Vec<(String, f64)> = Vec::new();
     for (i, (l, hem)) in d.st.links.iter().zip(&d.hems).enumerate() {

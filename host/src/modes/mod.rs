@@ -14,7 +14,8 @@
 //! The generalized symmetric eigenproblem `K φ = ω² M φ` is reduced with the
 //! Cholesky factor of `M` and solved by cyclic Jacobi rotations (13×13 at most). Each
 //! mode is described by the share of its kinetic energy `φ_k (M φ)_k / φᵀMφ` in each
-//! coordinate.
+//! coordinate, the coordinates named in ISO 8855 (x forward, y left, z up;
+//! [`crate::vehicle::frame::iso_name`]) while the models keep the paper's frame.
 
 pub mod campbell;
 pub mod damped;
@@ -28,6 +29,7 @@ use serde::Serialize;
 
 use crate::models::ModelKind;
 use crate::vehicle::config::VehicleConfig;
+use crate::vehicle::frame::iso_name;
 use crate::vehicle::structure::Structure;
 use crate::vehicle::VehicleError;
 
@@ -129,7 +131,7 @@ pub fn modes_with_design(
             .dof_names
             .iter()
             .zip(v.iter().zip(&mv))
-            .map(|(name, (a, b))| (*name, a * b / total))
+            .map(|(name, (a, b))| (iso_name(name), a * b / total))
             .collect();
         part.sort_by(|a, b| b.1.total_cmp(&a.1));
         let description = dominant(&part);
@@ -144,8 +146,8 @@ pub fn modes_with_design(
 }
 
 /// A mode in words from its energy `shares` (largest first): the first entry
-/// and any other of the first three with at least 15 %, `engine roll (θy) 57 %,
-/// engine pitch (θz) 19 %`; `—` when there are none.
+/// and any other of the first three with at least 15 %, `engine roll (about x)
+/// 57 %, engine pitch (about y) 19 %`; `—` when there are none.
 pub(crate) fn dominant<S: AsRef<str>>(shares: &[(S, f64)]) -> String {
     let words: Vec<String> = shares
         .iter()

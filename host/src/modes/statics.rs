@@ -3,14 +3,15 @@
 //! ([`static_deflection`]), and the static check of a design ([`static_check`]):
 //! under the engine's weight with the drive-torque reaction about the crank axis
 //! in either sense, each mount's deflection `|D_i q|` within its travel
-//! (`[vehicle.static_check]`). `K q = F` is solved on the 6 engine coordinates.
+//! (`[vehicle.static_check]`). `K q = F` is solved on the 6 engine coordinates
+//! (the paper's frame); the displacement is given in ISO 8855.
 
 use hemopt_core::hem::Design;
 use hemopt_core::linalg::{lu_factor, lu_solve};
 use serde::Serialize;
 
 use crate::vehicle::config::VehicleConfig;
-use crate::vehicle::frame::nvh_to_paper;
+use crate::vehicle::frame::{nvh_to_paper, paper_to_iso6};
 use crate::vehicle::structure::{RubberScale, Structure};
 use crate::vehicle::VehicleError;
 
@@ -20,7 +21,8 @@ pub const STANDARD_GRAVITY: f64 = 9.806_65;
 /// Static deflection of model No. 2 under gravity, rubber only.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct StaticDeflection {
-    /// Engine displacement `[x, y, z, θx, θy, θz]`, paper frame (m, rad).
+    /// Engine displacement `[x, y, z, roll, pitch, yaw]` in ISO 8855 (x forward,
+    /// y left, z up; m, rad).
     pub engine: [f64; 6],
     /// Vertical load carried by each mount (N, positive in compression).
     pub mount_loads_n: [f64; 3],
@@ -75,7 +77,7 @@ pub fn static_deflection(cfg: &VehicleConfig, g: f64) -> Result<StaticDeflection
         *slot = -l.k[0] * d;
     }
     Ok(StaticDeflection {
-        engine: q,
+        engine: paper_to_iso6(q),
         mount_loads_n: loads,
     })
 }
@@ -85,7 +87,8 @@ pub fn static_deflection(cfg: &VehicleConfig, g: f64) -> Result<StaticDeflection
 pub struct StaticCase {
     /// The load: "weight", "weight + drive torque", "weight − drive torque".
     pub load: &'static str,
-    /// Engine displacement `[x, y, z, θx, θy, θz]`, paper frame (m, rad).
+    /// Engine displacement `[x, y, z, roll, pitch, yaw]` in ISO 8855 (x forward,
+    /// y left, z up; m, rad).
     pub engine: [f64; 6],
     /// Each mount's deflection `|D_i q|` (mm).
     pub mount_deflection_mm: [f64; 3],
@@ -154,7 +157,7 @@ pub fn static_check(
         }
         cases.push(StaticCase {
             load,
-            engine: q,
+            engine: paper_to_iso6(q),
             mount_deflection_mm: defl,
         });
     }

@@ -16,8 +16,8 @@
 //!   size (models No. 1 and No. 2 are its two sizes);
 //! - [`solve`]: its analytic Jacobian and the structured Rosenbrock solve, with
 //!   `schur.rs` the mechanical complement's factorization (leaf coordinates first);
-//! - [`frame`], [`algebra`], [`error`]: the two frames, small dense helpers, the
-//!   error type.
+//! - [`frame`], [`algebra`], [`error`]: the three frames (data, equations, ISO
+//!   8855 for the reader), small dense helpers, the error type.
 //!
 //! Both models share one assembly: the mechanical part is linear, written once as
 //! mass, stiffness and damping matrices over the mechanical coordinates; each mount
@@ -30,7 +30,9 @@
 //! The equations use the paper's frame: `x` vertical (up), `y` longitudinal
 //! (rearward), `z` lateral (right): a cyclic relabelling of the NVHteam data frame
 //! (`x` rearward, `y` right, `z` up), so `paper (x, y, z) = NVHteam (z, x, y)` and
-//! both frames are right-handed. Roll is `θ_y`, pitch `θ_z`, yaw `θ_x`.
+//! both frames are right-handed. Roll is `θ_y`, pitch `θ_z`, yaw `θ_x`. What a
+//! reader gets (mode names, static displacements, the body's roll and pitch in
+//! time series) is in ISO 8855 (`x` forward, `y` left, `z` up; [`frame`]).
 //!
 //! ## Mount force convention (passive)
 //!
