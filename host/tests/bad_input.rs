@@ -780,10 +780,36 @@ fn cases() -> Vec<Case> {
                 "--points",
                 "2",
                 "--out",
-                "link",
+                "link.svg",
             ],
             "--out",
             "symbolic link",
+        ),
+        cli(
+            "plot named .png",
+            &[
+                "dynstiff",
+                "--amplitude-mm",
+                "1",
+                "--points",
+                "2",
+                "--out",
+                "p.png",
+            ],
+            "--out",
+            "p.png does not end in .svg",
+        ),
+        cli(
+            "Campbell diagram named .png",
+            &["modes", "--model", "2", "--campbell", "--out", "p.png"],
+            "--out",
+            "p.png does not end in .svg",
+        ),
+        cli(
+            "Campbell diagram without an extension",
+            &["modes", "--model", "1", "--campbell", "--out", "campbell"],
+            "--out",
+            "campbell does not end in .svg",
         ),
         cli(
             "plot named .csv",
@@ -1185,6 +1211,7 @@ fn run(case: &Case) -> Outcome {
     let blocker_before = std::fs::read(dir.path().join("blocker")).unwrap();
     std::fs::create_dir(dir.path().join("folder")).unwrap();
     std::os::unix::fs::symlink("blocker", dir.path().join("link")).unwrap();
+    std::os::unix::fs::symlink("blocker", dir.path().join("link.svg")).unwrap();
     std::os::unix::fs::symlink("nowhere", dir.path().join("dangling")).unwrap();
     std::os::unix::fs::symlink("folder", dir.path().join("dirlink")).unwrap();
     for (name, text) in FIT_DATA {
@@ -1209,7 +1236,7 @@ fn run(case: &Case) -> Outcome {
         blocker_before,
         "{args:?} wrote through a link into `blocker`"
     );
-    for l in ["link", "dangling", "dirlink"] {
+    for l in ["link", "link.svg", "dangling", "dirlink"] {
         assert!(
             std::fs::symlink_metadata(dir.path().join(l))
                 .unwrap()

@@ -40,6 +40,7 @@ pub struct DynstiffArgs {
 /// Run `hemopt dynstiff`.
 pub fn run(ctx: &Ctx, a: &DynstiffArgs) -> Result<(), HemoptError> {
     use crate::dynstiff::{MAX_AMPLITUDE_MM, MAX_FREQUENCY_HZ, MIN_FREQUENCY_HZ};
+    crate::plot::check_svg_path("--out", &a.out)?;
     let amp_mm = args::open_closed("--amplitude-mm", a.amplitude_mm, 0.0, MAX_AMPLITUDE_MM)?;
     let fmin = args::closed("--fmin", a.fmin, MIN_FREQUENCY_HZ, 1000.0)?;
     let fmax = args::open_closed("--fmax", a.fmax, fmin, MAX_FREQUENCY_HZ).map_err(|_| {

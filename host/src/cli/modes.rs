@@ -2,7 +2,8 @@
 //! undamped modes of the mechanics (rubber only, or with the locked fluid as a
 //! static stiffness) and the damped modes of the whole linearized model, fluid
 //! included, with the decoupler locked and free; `--campbell` draws them against
-//! the engine orders.
+//! the engine orders. Coordinates are named in ISO 8855 (x forward, y left,
+//! z up).
 
 use std::fmt::Write as _;
 
@@ -18,6 +19,9 @@ use crate::output::stdout::{emit, emit_json};
 /// Damped modes are listed up to this frequency in the text (Hz); `--json`
 /// has them all.
 const MODES_SHOWN_HZ: f64 = 250.0;
+
+/// The frame the modes' coordinates are named in.
+const FRAME: &str = "ISO 8855: x forward, y left, z up";
 
 /// `hemopt modes`.
 #[derive(Debug, Args)]
@@ -46,6 +50,9 @@ pub struct ModesArgs {
 pub fn run(ctx: &Ctx, a: &ModesArgs) -> Result<(), HemoptError> {
     use crate::modes::FluidTreatment;
     let cfg = &ctx.cfg;
+    if let Some(out) = &a.out {
+        crate::plot::check_svg_path("--out", out)?;
+    }
     let kind = match a.model {
         1 => crate::models::ModelKind::Full,
         2 => crate::models::ModelKind::Powertrain,
@@ -96,7 +103,7 @@ pub fn run(ctx: &Ctx, a: &ModesArgs) -> Result<(), HemoptError> {
             kind.number(),
             &damped,
             &crossings,
-            rpm_min.max(rpm_max),
+            (rpm_min.min(rpm_max), rpm_min.max(rpm_max)),
             f_max,
         )?;
         stage.write(&args::file_name(&out), svg.as_bytes())?;
@@ -113,6 +120,7 @@ pub fn run(ctx: &Ctx, a: &ModesArgs) -> Result<(), HemoptError> {
             .collect();
         emit_json(&json!({
             "model": a.model,
+            "frame": FRAME,
             "fluid": fluid_name,
             "modes": list,
             "damped": damped_json,
@@ -121,7 +129,7 @@ pub fn run(ctx: &Ctx, a: &ModesArgs) -> Result<(), HemoptError> {
         }))
     } else {
         let mut s = format!(
-            "model No. {} undamped natural frequencies ({fluid_name}):\n",
+            "coordinates in {FRAME}\nmodel No. {} undamped natural frequencies ({fluid_name}):\n",
             a.model
         );
         for m in &modes {

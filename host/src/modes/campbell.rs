@@ -29,6 +29,23 @@ pub struct Crossing {
     pub description: String,
 }
 
+/// A mode in a few words for the diagram: its natural frequency, damping ratio
+/// and dominant coordinate (or, when the fluid holds most of its energy, its
+/// dominant mount's fluid), e.g. `30.15 Hz, ζ 2.8 %: engine roll (about x)`.
+pub fn label(m: &DampedMode) -> String {
+    let named = if m.fluid_energy_share > 0.5 {
+        &m.fluid_shares
+    } else {
+        &m.kinetic_shares
+    };
+    let what = named.first().map_or("—", |(n, _)| n.as_str());
+    format!(
+        "{:.2} Hz, ζ {:.1} %: {what}",
+        m.frequency_hz,
+        100.0 * m.damping_ratio
+    )
+}
+
 /// The crossings of [`ORDERS`] with `modes` between `rpm_min` and `rpm_max`, by
 /// rising speed.
 pub fn crossings(
@@ -72,6 +89,18 @@ mod tests {
             kinetic_shares: vec![],
             fluid_shares: vec![],
         }
+    }
+
+    #[test]
+    fn a_label_names_the_dominant_coordinate_or_the_dominant_fluid() {
+        let mut m = mode(30.149);
+        m.damping_ratio = 0.0281;
+        m.kinetic_shares = vec![("engine roll (about x)".into(), 0.9), ("x".into(), 0.1)];
+        m.fluid_shares = vec![("fluid of mount 2".into(), 1.0)];
+        m.fluid_energy_share = 0.4;
+        assert_eq!(label(&m), "30.15 Hz, ζ 2.8 %: engine roll (about x)");
+        m.fluid_energy_share = 0.6;
+        assert_eq!(label(&m), "30.15 Hz, ζ 2.8 %: fluid of mount 2");
     }
 
     #[test]

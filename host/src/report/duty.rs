@@ -11,7 +11,7 @@ use crate::config::{Config, DesignSpace};
 use crate::error::HemoptError;
 use crate::models::ModelKind;
 use crate::output::sink::field;
-use crate::plot::{render_svg, Panel, Series};
+use crate::plot::{render_svg, Panel, Series, GREY};
 use crate::report::csv::csv_records;
 use crate::report::FileSet;
 use crate::study::duty::{DutyDesign, DutyStudy, StiffnessCurve};
@@ -144,55 +144,64 @@ fn pareto_panels(s: &DutyStudy) -> Vec<Panel> {
             y_label: format!("{what} improvement (%)"),
             log_x: false,
             series: vec![
-                Series {
-                    name: "every feasible design evaluated".into(),
-                    points: pick(&mut s.designs.iter(), k),
-                    marks: true,
-                },
-                Series {
-                    name: "Pareto front (three duties)".into(),
-                    points: pick(&mut front.iter().copied(), k),
-                    marks: true,
-                },
-                Series {
-                    name: "knee".into(),
-                    points: pick(&mut one(s.knee).into_iter(), k),
-                    marks: true,
-                },
-                Series {
-                    name: "paper-style optimum (run-up only)".into(),
-                    points: pick(&mut one(s.paper).into_iter(), k),
-                    marks: true,
-                },
-                Series {
-                    name: "baseline".into(),
-                    points: vec![(0.0, 0.0)],
-                    marks: true,
-                },
+                Series::marks(
+                    "every feasible design evaluated",
+                    pick(&mut s.designs.iter(), k),
+                )
+                .color(GREY),
+                Series::marks(
+                    "Pareto front (three duties)",
+                    pick(&mut front.iter().copied(), k),
+                )
+                .color(1),
+                Series::highlight("knee", pick(&mut one(s.knee).into_iter(), k)).color(2),
+                Series::highlight(
+                    "paper-style optimum (run-up only)",
+                    pick(&mut one(s.paper).into_iter(), k),
+                )
+                .color(3),
+                Series::highlight("baseline", vec![(0.0, 0.0)]).color(0),
             ],
         })
         .collect()
 }
 
+/// One colour per design, the larger amplitude solid and the smaller dashed.
 fn stiffness_panels(curves: &[StiffnessCurve]) -> Vec<Panel> {
+    let mut designs: Vec<&str> = Vec::new();
+    for c in curves {
+        if !designs.contains(&c.design) {
+            designs.push(c.design);
+        }
+    }
+    let largest = curves
+        .iter()
+        .map(|c| c.amplitude_mm)
+        .fold(f64::NEG_INFINITY, f64::max);
     let series = |loss: bool| -> Vec<Series> {
         curves
             .iter()
-            .map(|c| Series {
-                name: format!("{} at {} mm", c.design, c.amplitude_mm),
-                points: c
-                    .points
-                    .iter()
-                    .map(|p| {
-                        let y = if loss {
-                            p.loss_angle_deg
-                        } else {
-                            p.stiffness_n_per_m / 1e3
-                        };
-                        (p.frequency_hz, y)
-                    })
-                    .collect(),
-                marks: false,
+            .map(|c| {
+                let s = Series::line(
+                    format!("{} at {} mm", c.design, c.amplitude_mm),
+                    c.points
+                        .iter()
+                        .map(|p| {
+                            let y = if loss {
+                                p.loss_angle_deg
+                            } else {
+                                p.stiffness_n_per_m / 1e3
+                            };
+                            (p.frequency_hz, y)
+                        })
+                        .collect(),
+                )
+                .color(designs.iter().position(|d| *d == c.design).unwrap_or(0));
+                if c.amplitude_mm < largest {
+                    s.dashed()
+                } else {
+                    s
+                }
             })
             .collect()
     };

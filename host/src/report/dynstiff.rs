@@ -47,28 +47,26 @@ pub fn svg(amplitude_mm: f64, points: &[DynStiffPoint]) -> Result<Vec<u8>, Hemop
             x_label: "frequency (Hz)".into(),
             y_label: "|K| (kN/m)".into(),
             log_x: true,
-            series: vec![Series {
-                name: format!("{} mm", num(amplitude_mm)),
-                points: points
+            series: vec![Series::line(
+                format!("{} mm", num(amplitude_mm)),
+                points
                     .iter()
                     .map(|p| (p.frequency_hz, p.stiffness_n_per_m / 1e3))
                     .collect(),
-                marks: false,
-            }],
+            )],
         },
         Panel {
             title: "loss angle".into(),
             x_label: "frequency (Hz)".into(),
             y_label: "loss angle (deg)".into(),
             log_x: true,
-            series: vec![Series {
-                name: format!("{} mm", num(amplitude_mm)),
-                points: points
+            series: vec![Series::line(
+                format!("{} mm", num(amplitude_mm)),
+                points
                     .iter()
                     .map(|p| (p.frequency_hz, p.loss_angle_deg))
                     .collect(),
-                marks: false,
-            }],
+            )],
         },
     ];
     Ok(render_svg(&panels)?.into_bytes())

@@ -186,24 +186,24 @@ pub fn csv(s: &FidelityStudy) -> Result<Vec<u8>, HemoptError> {
 
 /// Model No. 1's improvement (mean and worst seed) against the mean CPU time.
 pub fn svg(s: &FidelityStudy) -> Result<String, HemoptError> {
-    let mut series: Vec<Series> = s
-        .rows
-        .iter()
-        .map(|r| Series {
-            name: format!("{}, mean", label(r)),
-            points: vec![(r.mean_cpu_s, r.mean_improvement_percent)],
-            marks: true,
-        })
-        .collect();
-    series.push(Series {
-        name: "worst seed of each".into(),
-        points: s
-            .rows
-            .iter()
-            .map(|r| (r.mean_cpu_s, r.worst_improvement_percent))
-            .collect(),
-        marks: true,
-    });
+    // One colour per strategy: the mean filled, the worst seed hollow.
+    let mut series: Vec<Series> = Vec::new();
+    for (k, r) in s.rows.iter().enumerate() {
+        series.push(
+            Series::highlight(
+                format!("{}: mean", label(r)),
+                vec![(r.mean_cpu_s, r.mean_improvement_percent)],
+            )
+            .color(k),
+        );
+        series.push(
+            Series::marks(
+                format!("{}: worst seed", label(r)),
+                vec![(r.mean_cpu_s, r.worst_improvement_percent)],
+            )
+            .color(k),
+        );
+    }
     let all_positive = s.rows.iter().all(|r| r.mean_cpu_s > 0.0);
     render_svg(&[Panel {
         title: "Model No. 1's improvement against the cost".into(),

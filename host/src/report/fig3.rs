@@ -71,10 +71,11 @@ pub fn files(curves: &[StudyCurve], ranking: &[Influence]) -> Result<FileSet, He
         let mut series: Vec<Series> = curves
             .iter()
             .filter(|c| c.parameter == p)
-            .map(|c| Series {
-                name: format!("{p} x{}", c.factor),
-                points: c.points.iter().map(|q| (q.rpm, q.peak)).collect(),
-                marks: false,
+            .map(|c| {
+                Series::line(
+                    format!("{p} x{}", c.factor),
+                    c.points.iter().map(|q| (q.rpm, q.peak)).collect(),
+                )
             })
             .collect();
         // Points that did not settle within the time limit, marked: their peak
@@ -90,11 +91,7 @@ pub fn files(curves: &[StudyCurve], ranking: &[Influence]) -> Result<FileSet, He
             })
             .collect();
         if !unsteady.is_empty() {
-            series.push(Series {
-                name: "not steady within the time limit".into(),
-                points: unsteady,
-                marks: true,
-            });
+            series.push(Series::marks("not steady within the time limit", unsteady).color(5));
         }
         if series.is_empty() {
             continue;
@@ -102,7 +99,7 @@ pub fn files(curves: &[StudyCurve], ranking: &[Influence]) -> Result<FileSet, He
         let panel = Panel {
             title: format!("Fig. 3: effect of {p} on the driver-seat acceleration (model No. 1)"),
             x_label: "engine speed (rpm)".into(),
-            y_label: "steady-state peak acceleration (m/s^2)".into(),
+            y_label: "steady-state peak acceleration (m/s²)".into(),
             log_x: false,
             series,
         };

@@ -42,15 +42,15 @@ pub fn files(f: &Fig4) -> Result<FileSet, HemoptError> {
         f.designs
             .iter()
             .zip(&f.curves)
-            .map(|((name, _), c)| Series {
-                name: name.clone(),
-                points: c
-                    .rpm
-                    .iter()
-                    .zip(if use_peak { &c.peak } else { &c.rms })
-                    .map(|(a, b)| (*a, *b))
-                    .collect(),
-                marks: false,
+            .map(|((name, _), c)| {
+                Series::line(
+                    name.clone(),
+                    c.rpm
+                        .iter()
+                        .zip(if use_peak { &c.peak } else { &c.rms })
+                        .map(|(a, b)| (*a, *b))
+                        .collect(),
+                )
             })
             .collect()
     };
@@ -59,14 +59,14 @@ pub fn files(f: &Fig4) -> Result<FileSet, HemoptError> {
             title: "Fig. 4: driver-seat acceleration during the run-up (model No. 1), peak per bin"
                 .into(),
             x_label: "engine speed (rpm)".into(),
-            y_label: "peak acceleration (m/s^2)".into(),
+            y_label: "peak acceleration (m/s²)".into(),
             log_x: false,
             series: series(true),
         },
         Panel {
             title: "RMS per bin".into(),
             x_label: "engine speed (rpm)".into(),
-            y_label: "RMS acceleration (m/s^2)".into(),
+            y_label: "RMS acceleration (m/s²)".into(),
             log_x: false,
             series: series(false),
         },

@@ -270,14 +270,15 @@ pub fn svg(o: &FitOutcome) -> Result<Vec<u8>, HemoptError> {
                     })
                     .collect();
                 pts.sort_by(|x, y| x.0.total_cmp(&y.0));
-                out.push(Series {
-                    name: format!(
-                        "{} mm {}",
-                        bound(a),
-                        if fitted { "fitted" } else { "measured" }
-                    ),
-                    points: pts,
-                    marks: !fitted,
+                let name = format!(
+                    "{} mm {}",
+                    bound(a),
+                    if fitted { "fitted" } else { "measured" }
+                );
+                out.push(if fitted {
+                    Series::line(name, pts)
+                } else {
+                    Series::marks(name, pts)
                 });
             }
         }
