@@ -9,9 +9,10 @@
 #![allow(clippy::unwrap_used, clippy::panic, clippy::needless_range_loop)]
 
 use hemopt::config::{Config, DecouplerKind};
-use hemopt::models::{self, ModelKind};
+use hemopt::models::{build, ModelKind};
 use hemopt::modes::damped::{damped_modes, Linearization};
 use hemopt::modes::{modes, FluidTreatment};
+use hemopt::scenario::Scenario;
 use hemopt_core::excitation::SpeedProfile;
 use hemopt_core::hem::DesignRatios;
 use hemopt_core::ode::System;
@@ -149,9 +150,10 @@ fn the_damped_modes_are_the_eigenvalues_of_the_finite_difference_jacobian() {
             Linearization::DecouplerFree => DecouplerKind::Free,
         };
         let profile = SpeedProfile::constant(cfg.run_up.rpm_start).unwrap();
+        let scenario = Scenario::driven(&cfg, profile, 1.0).unwrap();
         let d = DesignRatios::baseline();
-        let pt = models::powertrain_model(&cfg, &d, profile).unwrap();
-        let full = models::full_model(&cfg, &d, profile).unwrap();
+        let pt = build::powertrain_model(&cfg, &d, &scenario, None).unwrap();
+        let full = build::full_model(&cfg, &d, &scenario).unwrap();
         for (kind, reference) in [
             (
                 ModelKind::Powertrain,

@@ -57,15 +57,6 @@ pub fn run(ctx: &Ctx, a: &DynstiffArgs) -> Result<(), HemoptError> {
     let points = args::count_in("--points", a.points, 1, 2000)?;
     let hem = ctx.cfg.hem.params()?;
     let csv_path = a.out.with_extension("csv");
-    if csv_path == a.out {
-        return Err(args::input(
-            "--out",
-            format!(
-                "{} ends in .csv: give the SVG's name, the CSV goes beside it",
-                a.out.display()
-            ),
-        ));
-    }
     let settings = crate::dynstiff::DynStiffSettings::default();
     ctx.admit(&work::dynstiff(points, &settings))?;
     // Both files are checked and locked before the sweep, and published together.
