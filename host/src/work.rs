@@ -8,8 +8,9 @@
 //! machine, release build). The steps of one run are integrated over its
 //! scenario: at each time the larger of
 //!
-//! - the sample rate (each sample ends a step),
-//! - `1 / h_max` (adaptive methods) or `1 / rk4_step_s` (RK4),
+//! - `1 / h_max` (the adaptive methods step past the samples, with dense
+//!   output) or, for RK4, `1 / rk4_step_s` and the sample rate (each sample
+//!   ends a step),
 //! - the rate the tolerance asks for: a rate measured at `rtol = 1e-4` at the
 //!   engine speed driving the model (a table over speed) or, when larger, the
 //!   road's under it, scaled by `(1e-4 / rtol)^(1/3)` (the error estimate of the
@@ -129,14 +130,14 @@ pub const RATE_RPM: [f64; 6] = [500.0, 1000.0, 2000.0, 3000.0, 4000.0, 6000.0];
 /// (`cargo run --release -p hemopt --example work_calibration`,
 /// `docs/performance.md`), models No. 1, 2, 3.
 const ROSENBROCK_RATE: [[f64; 6]; 3] = [
-    [5_400.0, 6_100.0, 7_500.0, 8_900.0, 10_200.0, 12_900.0],
-    [5_500.0, 6_300.0, 7_700.0, 9_200.0, 10_700.0, 13_600.0],
-    [3_900.0, 4_800.0, 6_400.0, 8_000.0, 9_600.0, 12_900.0],
+    [940.0, 3_880.0, 9_760.0, 8_790.0, 9_530.0, 12_910.0],
+    [1_280.0, 4_510.0, 10_140.0, 9_370.0, 10_010.0, 13_500.0],
+    [520.0, 2_340.0, 7_620.0, 6_540.0, 9_120.0, 13_510.0],
 ];
 
 /// Steps per simulated second with the road under model No. 1 (models No. 2
 /// and No. 3 on its body) and the engine off, measured as [`ROSENBROCK_RATE`].
-const ROAD_RATE: [f64; 3] = [4_000.0, 4_000.0, 3_000.0];
+const ROAD_RATE: [f64; 3] = [1_010.0, 1_240.0, 810.0];
 
 /// The rate of the table at `rpm`: linear between its speeds, the first below
 /// them, proportional to the speed above them.
@@ -157,18 +158,27 @@ fn table_rate(row: &[f64; 6], rpm: f64) -> f64 {
     row[k - 1] + (row[k] - row[k - 1]) * (rpm - r0) / (r1 - r0)
 }
 
-/// Steps per simulated second of Dormand–Prince 5(4), limited by the
-/// stability of the stiff fluid states rather than by the tolerance (measured
-/// as [`ROSENBROCK_RATE`]), models No. 1, 2, 3.
-const DOPRI_RATE: [f64; 3] = [129_000.0, 136_000.0, 62_000.0];
+/// Rodas4 against Rosenbrock 2(3) at the same tolerance: its steps (a
+/// fourth-order method takes longer steps) and its cost per step (six stages
+/// against three), from `docs/performance.md`'s work-precision tables of model
+/// No. 3 at 1e-4 (22 149 against 36 577 steps, 0.98 against 0.55 µs).
+const RODAS4_STEPS: f64 = 0.61;
+const RODAS4_COST: f64 = 1.8;
 
-/// CPU seconds per integrator step, models No. 1, 2, 3, for Rosenbrock 2(3),
-/// Rodas4, Dormand–Prince 5(4) and RK4 (measured as [`ROSENBROCK_RATE`]).
-const STEP_COST: [[f64; 3]; 4] = [
-    [16.1e-6, 13.5e-6, 4.4e-6],
-    [16.1e-6, 13.5e-6, 4.4e-6],
-    [8.2e-6, 7.5e-6, 1.7e-6],
-    [5.0e-6, 3.9e-6, 1.1e-6],
+/// Steps per simulated second of Dormand–Prince 5(4), limited by the
+/// stability of the stiff fluid states rather than by the tolerance (the
+/// work-precision tables at 1e-4: 725 810, 839 582 and 342 691 steps over the
+/// 5.46 s run-up), models No. 1, 2, 3.
+const DOPRI_RATE: [f64; 3] = [133_000.0, 154_000.0, 63_000.0];
+
+/// CPU seconds per integrator step, models No. 1, 2, 3: Rosenbrock 2(3) as
+/// [`ROSENBROCK_RATE`] measured it (Rodas4 [`RODAS4_COST`] times that),
+/// Dormand–Prince 5(4) from the work-precision tables (2.35 s over 725 810
+/// steps, …) and RK4 at 0.6 of it (four stages against six).
+const STEP_COST: [[f64; 3]; 3] = [
+    [6.1e-6, 4.3e-6, 1.3e-6],
+    [3.2e-6, 2.1e-6, 0.78e-6],
+    [1.9e-6, 1.3e-6, 0.47e-6],
 ];
 
 /// Pieces of a run over which its step rate is taken as constant.
@@ -215,7 +225,12 @@ pub fn run_steps(cfg: &Config, kind: ModelKind, scenario: &Scenario) -> (f64, St
     let on_road = scenario.road().is_some();
     let h_rate = 1.0 / ic.h_max_s;
     let dt = t_end / PIECES as f64;
-    let (mut steps, mut by_tol, mut by_h) = (0.0, 0.0, 0.0);
+    let method_steps = if ic.method == Method::Rodas4 {
+        RODAS4_STEPS
+    } else {
+        1.0
+    };
+    let (mut steps, mut by_h) = (0.0, 0.0);
     for i in 0..PIECES {
         let t = (i as f64 + 0.5) * dt;
         let rpm = if scenario.engine_on() {
@@ -229,27 +244,21 @@ pub fn run_steps(cfg: &Config, kind: ModelKind, scenario: &Scenario) -> (f64, St
         } else {
             0.0
         };
-        let tol_rate = engine.max(if on_road { road } else { 0.0 }) * tol_scale;
-        let rate = tol_rate.max(fs).max(h_rate);
-        if rate == tol_rate {
-            by_tol += dt;
-        } else if rate == h_rate {
+        // Dense output: the steps need not end at the samples.
+        let tol_rate = engine.max(if on_road { road } else { 0.0 }) * tol_scale * method_steps;
+        let rate = tol_rate.max(h_rate);
+        if rate > tol_rate {
             by_h += dt;
         }
         steps += rate * dt;
     }
-    let why = if by_tol >= by_h && by_tol >= 0.5 * t_end {
+    let why = if by_h >= 0.5 * t_end {
+        format!("integrator.h_max_s = {} s", num(ic.h_max_s))
+    } else {
         format!(
             "the accuracy asked by integrator.rtol = {} and integrator.atol_frac = {}",
             num(ic.rtol),
             num(ic.atol_frac)
-        )
-    } else if by_h >= 0.5 * t_end {
-        format!("integrator.h_max_s = {} s", num(ic.h_max_s))
-    } else {
-        format!(
-            "a step per sample at objective.sample_rate_hz = {}",
-            num(fs)
         )
     };
     (steps, why)
@@ -262,17 +271,18 @@ fn plural(n: f64, one: &str, many: &str) -> String {
 
 /// CPU seconds of one step of model `kind` under `cfg`'s method.
 pub fn step_cost(cfg: &Config, kind: ModelKind) -> f64 {
-    let row = match cfg.integrator.method {
-        Method::Rosenbrock23 => 0,
-        Method::Rodas4 => 1,
-        Method::Dopri5 => 2,
-        Method::Rk4 => 3,
+    let (row, factor) = match cfg.integrator.method {
+        Method::Rosenbrock23 => (0, 1.0),
+        Method::Rodas4 => (0, RODAS4_COST),
+        Method::Dopri5 => (1, 1.0),
+        Method::Rk4 => (2, 1.0),
     };
-    STEP_COST
-        .get(row)
-        .and_then(|r| r.get(kind.index()))
-        .copied()
-        .unwrap_or(f64::INFINITY)
+    factor
+        * STEP_COST
+            .get(row)
+            .and_then(|r| r.get(kind.index()))
+            .copied()
+            .unwrap_or(f64::INFINITY)
 }
 
 /// `n` runs of model `kind` under `scenario`.

@@ -1124,14 +1124,6 @@ fn cases() -> Vec<Case> {
             "highway",
         ),
         cli(
-            "road time series of model No. 2",
-            &[
-                "simulate", "--model", "2", "--duty", "road", "--out", "d.csv",
-            ],
-            "--duty",
-            "model No. 2",
-        ),
-        cli(
             "duty with a constant speed",
             &[
                 "simulate", "--model", "1", "--duty", "idle", "--rpm", "900", "--out", "d.csv",

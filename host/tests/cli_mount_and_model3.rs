@@ -135,7 +135,7 @@ fn simulate_writes_a_time_series_of_model_3() {
     let header = lines.next().unwrap();
     assert_eq!(
         header,
-        "t_s,engine_speed_rpm,excitation_n,transmitted_force_n,x_e_m,v_e_m_s,p_b_pa,p_1_pa,p_2_pa,q_b_m3_s,q_i_m3_s,q_d_m3_s,x_d_m"
+        "t_s,engine_speed_rpm,excitation_n,transmitted_force_n,transmitted_force_wk_n,x_e_m,v_e_m_s,p_b_pa,p_1_pa,p_2_pa,q_b_m3_s,q_i_m3_s,q_d_m3_s,x_d_m"
     );
     assert_eq!(lines.count(), 401);
 }

@@ -5,9 +5,13 @@
 use crate::error::{num, HemoptError};
 use crate::work::{cpu_time, int, round_up, Work};
 
-/// The default ceiling (CPU-hours of the reference machine): a full
-/// `reproduce` on the defaults is about 0.1 of it.
-pub const DEFAULT_LIMIT_CPU_HOURS: f64 = 8.0;
+/// The default ceiling (CPU-hours of the reference machine). The estimates
+/// are within a factor of 2 of the CPU time the runs take
+/// (`docs/performance.md`), so one hour passes every study on the defaults (the
+/// longest, the full `study fidelity`, is estimated at about half an hour) and
+/// refuses a run that settings make practically endless (a nanosecond RK4
+/// step, a tolerance far below the default over a whole search).
+pub const DEFAULT_LIMIT_CPU_HOURS: f64 = 1.0;
 
 /// The largest ceiling `--work-limit` takes (CPU-hours).
 pub const MAX_LIMIT_CPU_HOURS: f64 = 1e6;

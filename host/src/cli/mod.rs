@@ -57,7 +57,7 @@ pub struct Cli {
     #[arg(long, global = true)]
     pub json: bool,
     /// Ceiling of a run's estimated work, in CPU-hours of the reference machine
-    /// (default 8); a run estimated above it is refused before it starts.
+    /// (default 1); a run estimated above it is refused before it starts.
     #[arg(
         long,
         global = true,

@@ -6,40 +6,34 @@
 use super::{runs, scenario_runs, Work};
 use crate::config::Config;
 use crate::error::HemoptError;
-use crate::models::{ModelKind, MODELS};
+use crate::models::ModelKind;
 use crate::plan::{ObjectiveKind, PlanRuns};
 use crate::scenario::{Duty, Scenario};
 use crate::study::duty::DutySettings;
 use crate::study::fidelity::FidelityOptions;
 use crate::study::optimization::OptimizeOptions;
 
-/// One evaluation of `objective` in `kind` under `cfg`, and its plan's
-/// references: the baseline's runs, and on the road, for models No. 2 and
-/// No. 3, model No. 1's body recorded there.
-pub fn plan(
-    cfg: &Config,
-    kind: ModelKind,
-    objective: ObjectiveKind,
-) -> Result<(Work, Work), HemoptError> {
-    let r = PlanRuns::new(cfg, objective)?;
-    let one: Vec<(&Scenario, f64)> = r.per_evaluation().into_iter().map(|s| (s, 1.0)).collect();
-    let each = runs(cfg, kind, &one);
-    let mut refs = each.clone();
-    if let (Some((_, road)), true) = (&r.low, kind.feels_road_through_base()) {
-        refs = refs.plus(scenario_runs(cfg, ModelKind::Full, road, 1.0));
-    }
-    Ok((each, refs))
-}
-
-/// `n` evaluations of `objective` in `kind` with their plan's references.
+/// `n` evaluations of `objective` in `kind` under `cfg` with their plan's
+/// references: each of the plan's scenarios run `n + 1` times (the baseline's
+/// once), and on the road, for models No. 2 and No. 3, model No. 1's body
+/// recorded there once.
 pub fn evaluations(
     cfg: &Config,
     kind: ModelKind,
     objective: ObjectiveKind,
     n: f64,
 ) -> Result<Work, HemoptError> {
-    let (each, refs) = plan(cfg, kind, objective)?;
-    Ok(refs.plus(each.times(n)))
+    let r = PlanRuns::new(cfg, objective)?;
+    let each: Vec<(&Scenario, f64)> = r
+        .per_evaluation()
+        .into_iter()
+        .map(|s| (s, n + 1.0))
+        .collect();
+    let w = runs(cfg, kind, &each);
+    Ok(match (&r.low, kind.feels_road_through_base()) {
+        (Some((_, road)), true) => w.plus(scenario_runs(cfg, ModelKind::Full, road, 1.0)),
+        _ => w,
+    })
 }
 
 /// `hemopt objective`: the design and the baseline (once when they are the
@@ -106,20 +100,15 @@ pub fn fidelity_study(
     objective: ObjectiveKind,
 ) -> Result<Work, HemoptError> {
     let b = cfg.reproduce.budget as f64;
-    let mut refs = Work::none();
-    let mut per_seed = Work::none();
-    for kind in MODELS {
-        let (each, r) = plan(cfg, kind, objective)?;
-        refs = refs.plus(r);
-        // Plain DTS and two refinements in model No. 1; one search each in the
-        // cheap models.
-        let n = match kind {
-            ModelKind::Full => b + 2.0 * crate::study::fidelity::default_budget(cfg) as f64,
-            ModelKind::Powertrain | ModelKind::Single => b,
-        };
-        per_seed = per_seed.plus(each.times(n));
+    let k = seeds as f64;
+    // Per seed: plain DTS and the two refinements in model No. 1, one search in
+    // each cheap model; the plans' references once.
+    let full = b + 2.0 * crate::study::fidelity::default_budget(cfg) as f64;
+    let mut w = evaluations(cfg, ModelKind::Full, objective, k * full)?;
+    for kind in [ModelKind::Powertrain, ModelKind::Single] {
+        w = w.plus(evaluations(cfg, kind, objective, k * b)?);
     }
-    Ok(refs.plus(per_seed.times(seeds as f64)))
+    Ok(w)
 }
 
 /// `hemopt study duty` under `cfg` (already `--quick` where asked): model
@@ -168,9 +157,15 @@ pub fn reproduce(cfg: &Config) -> Result<Work, HemoptError> {
     let b = cfg.reproduce.budget as f64;
     let transfers = 2.0 * (1.0 + cfg.reproduce.local_points as f64);
     let mut w = parameter_study(cfg)?;
-    for kind in MODELS {
+    // Model No. 1's runs: its search, the designs of the others, Fig. 4.
+    w = w.plus(evaluations(
+        cfg,
+        ModelKind::Full,
+        ObjectiveKind::Paper,
+        b + transfers + 4.0,
+    )?);
+    for kind in [ModelKind::Powertrain, ModelKind::Single] {
         w = w.plus(evaluations(cfg, kind, ObjectiveKind::Paper, b)?);
     }
-    let (each, _) = plan(cfg, ModelKind::Full, ObjectiveKind::Paper)?;
-    Ok(w.plus(each.times(transfers + 4.0)))
+    Ok(w)
 }
