@@ -120,7 +120,7 @@ pub(crate) fn cpu_time(s: f64) -> String {
     }
 }
 
-/// The engine speeds of [`ROSENBROCK_RATE`] (rpm).
+/// The engine speeds of the measured step-rate table (rpm).
 pub const RATE_RPM: [f64; 6] = [500.0, 1000.0, 2000.0, 3000.0, 4000.0, 6000.0];
 
 /// Integrator steps per simulated second of each model, Rosenbrock 2(3) at

@@ -1,7 +1,7 @@
 //! The searches of the duty study (`duty.rs`, `duty_models.rs`): a design under
-//! every duty in a plan's model, each measured once per model ([`Memo`],
-//! [`measure`]), and DTS at one ε level with the baseline as its incumbent
-//! ([`search_level`]).
+//! every duty in a plan's model, each measured once per model (`Memo`,
+//! `measure`), and DTS at one ε level with the baseline as its incumbent
+//! (`search_level`).
 
 use std::collections::HashMap;
 use std::sync::Mutex;
