@@ -146,7 +146,7 @@ fn structured_solve_equals_a_dense_lu_solve() {
             let b0 = random_state(&mut rng);
             let mut k = b0;
             solver.solve(&m, &mut k);
-            let mut a = solver.partials().dense();
+            let mut a = m.dense_jacobian(solver.linearization());
             for (i, row) in a.iter_mut().enumerate() {
                 for (jj, e) in row.iter_mut().enumerate() {
                     *e = if i == jj { 1.0 } else { 0.0 } - g * *e;

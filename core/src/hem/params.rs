@@ -232,6 +232,6 @@ impl<R: Real> HemParams<R> {
         } else {
             ParamError::check("hem.a_m", f(raw.a_m), f(raw.a_d), 1.0, true)?;
         }
-        Ok(HemParams { raw })
+        Ok(HemParams::of_valid(raw))
     }
 }

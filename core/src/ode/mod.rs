@@ -94,5 +94,11 @@ fn fixed_substeps<R: Real>(span: R, h: R) -> (u64, R) {
 }
 
 fn first_non_finite<R: Real, const N: usize>(y: &[R; N]) -> Option<usize> {
-    y.iter().position(|v| !v.is_finite())
+    // One pass without branches first: `v·0` is zero for a finite `v`, NaN otherwise.
+    let probe = y.iter().fold(R::ZERO, |a, &v| a + v * R::ZERO);
+    if probe.is_finite() {
+        None
+    } else {
+        y.iter().position(|v| !v.is_finite())
+    }
 }

@@ -61,6 +61,18 @@ pub struct Rosenbrock<R: Real, const N: usize, L = DenseLu<R, N>> {
     /// What the last `advance` handed out (`None`: nothing yet, or reset).
     out: Option<(R, [R; N])>,
     stats: Stats,
+    work: Scratch<R, N>,
+}
+
+/// The work arrays of a step: the stage vectors `u_i`, the last stage's `f` and
+/// `∂f/∂t`. Kept in the integrator rather than cleared on the stack at every step
+/// (each step writes what it reads; on a Cortex-M4F the clearing cost a tenth of
+/// the step).
+#[derive(Debug, Clone, Copy)]
+struct Scratch<R: Real, const N: usize> {
+    u: [[R; N]; MAX_STAGES],
+    f: [R; N],
+    dfdt: [R; N],
 }
 
 /// The outcome of the stages of one trial step.
@@ -101,6 +113,11 @@ impl<R: Real, const N: usize, L> Rosenbrock<R, N, L> {
             last: None,
             out: None,
             stats: Stats::default(),
+            work: Scratch {
+                u: [[R::ZERO; N]; MAX_STAGES],
+                f: [R::ZERO; N],
+                dfdt: [R::ZERO; N],
+            },
         }
     }
 
@@ -148,7 +165,8 @@ impl<R: Real, const N: usize, L> Rosenbrock<R, N, L> {
 }
 
 /// The stages of one trial step of length `h` from `(t0, y0)`, with `f0 = f(t0, y0)`,
-/// `dfdt` and the factorization of `W = I − hγJ` current in `solver`.
+/// `work.dfdt` and the factorization of `W = I − hγJ` current in `solver`; the
+/// stage vectors are left in `work.u`.
 #[allow(clippy::too_many_arguments)] // the pieces of one step, borrowed apart
 fn run_stages<R, S, L, const N: usize>(
     tab: &Tableau<R>,
@@ -158,9 +176,8 @@ fn run_stages<R, S, L, const N: usize>(
     sys: &S,
     solver: &L,
     f0: &[R; N],
-    dfdt: &[R; N],
     h: R,
-    u: &mut [[R; N]; MAX_STAGES],
+    work: &mut Scratch<R, N>,
     stats: &mut Stats,
 ) -> Trial<R, N>
 where
@@ -176,7 +193,7 @@ where
     let hg = h * tab.gamma;
     let inv_h = R::ONE / h;
     let mut yi;
-    let mut fi = [R::ZERO; N];
+    let Scratch { u, f: fi, dfdt } = work;
     let mut f_last = None;
     for i in 0..n_stages.min(MAX_STAGES) {
         let (done, rest) = u.split_at_mut(i);
@@ -196,9 +213,9 @@ where
                     }
                 }
             }
-            sys.rhs(t0 + alpha * h, &yi, &mut fi);
+            sys.rhs(t0 + alpha * h, &yi, fi);
             stats.rhs_evals += 1;
-            &fi
+            &*fi
         };
         // u_i = hγ·(f_i + γ_i h ∂f/∂t + Σ (c_ij/h) u_j), scaled in the same pass.
         let gt = hg * gi * h;
@@ -221,7 +238,7 @@ where
         }
         solver.solve(sys, ui);
         if tab.fsal && i + 1 == tab.stages {
-            f_last = Some(fi);
+            f_last = Some(*fi);
         }
     }
     let mut y1 = *y0;
@@ -264,13 +281,7 @@ impl<R: Real, const N: usize, L> Rosenbrock<R, N, L> {
     }
 
     /// Take the trial as the new point of the trajectory.
-    fn accept(
-        &mut self,
-        trial: Trial<R, N>,
-        h: R,
-        u: &[[R; N]; MAX_STAGES],
-        landed_on: Option<R>,
-    ) -> Result<R, OdeError> {
+    fn accept(&mut self, trial: Trial<R, N>, h: R, landed_on: Option<R>) -> Result<R, OdeError> {
         let t0 = self.t;
         let t1 = landed_on.unwrap_or(t0 + h);
         if let Some(index) = first_non_finite(&trial.y1) {
@@ -284,7 +295,13 @@ impl<R: Real, const N: usize, L> Rosenbrock<R, N, L> {
         if self.dense {
             let mut w2 = [R::ZERO; N];
             let mut w3 = [R::ZERO; N];
-            for ((ui, &d2), &d3) in u.iter().zip(self.tab.d2.iter()).zip(self.tab.d3.iter()) {
+            for ((ui, &d2), &d3) in self
+                .work
+                .u
+                .iter()
+                .zip(self.tab.d2.iter())
+                .zip(self.tab.d3.iter())
+            {
                 for ((a, b), &v) in w2.iter_mut().zip(w3.iter_mut()).zip(ui.iter()) {
                     *a += d2 * v;
                     *b += d3 * v;
@@ -319,22 +336,21 @@ impl<R: Real, const N: usize, L> Rosenbrock<R, N, L> {
         L: LinearSolve<R, N, S>,
     {
         let t0 = self.t;
-        let mut dfdt = [R::ZERO; N];
         let f0 = match self.f0 {
             Some(f) => {
-                self.solver.jacobian(sys, t0, &self.y, &mut dfdt)?;
+                self.solver
+                    .jacobian(sys, t0, &self.y, &mut self.work.dfdt)?;
                 f
             }
             None => {
                 let mut f = [R::ZERO; N];
                 self.solver
-                    .rhs_and_jacobian(sys, t0, &self.y, &mut f, &mut dfdt)?;
+                    .rhs_and_jacobian(sys, t0, &self.y, &mut f, &mut self.work.dfdt)?;
                 self.stats.rhs_evals += 1;
                 f
             }
         };
         self.stats.jacobians += 1;
-        let mut u = [[R::ZERO; N]; MAX_STAGES];
         let tol = match self.mode {
             StepMode::Adaptive(tol) => tol,
             StepMode::Fixed(_) => {
@@ -347,12 +363,11 @@ impl<R: Real, const N: usize, L> Rosenbrock<R, N, L> {
                     sys,
                     &self.solver,
                     &f0,
-                    &dfdt,
                     h_fixed,
-                    &mut u,
+                    &mut self.work,
                     &mut self.stats,
                 );
-                self.accept(trial, h_fixed, &u, None)?;
+                self.accept(trial, h_fixed, None)?;
                 return Ok(());
             }
         };
@@ -386,15 +401,14 @@ impl<R: Real, const N: usize, L> Rosenbrock<R, N, L> {
                 sys,
                 &self.solver,
                 &f0,
-                &dfdt,
                 h,
-                &mut u,
+                &mut self.work,
                 &mut self.stats,
             );
             match self.ctl.judge(&tol, h, trial.en, landed) {
                 Verdict::Accept => {
                     let end = if landed { Some(t_end) } else { None };
-                    self.accept(trial, h, &u, end)?;
+                    self.accept(trial, h, end)?;
                     return Ok(());
                 }
                 Verdict::Reject => self.stats.rejected += 1,

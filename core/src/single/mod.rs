@@ -15,13 +15,13 @@
 //!
 //! The model's analytic Jacobian comes from the mount's partial derivatives
 //! ([`HemParams::fluid_derivatives_and_partials`]); [`SingleSolve`] (`solve.rs`)
-//! solves its Rosenbrock systems by structured elimination. Model No. 3 on an ECU
-//! is this model with [`Rosenbrock`] at a fixed step
-//! through [`SingleSolve`] ([`ecu_integrator`]).
+//! solves its Rosenbrock systems through the mount's [`FluidBlock`](crate::hem::FluidBlock)
+//! and the mechanical complement of eq. (10). Model No. 3 on an ECU is this model
+//! with [`Rosenbrock`] at a fixed step through [`SingleSolve`] ([`ecu_integrator`]).
 
 mod solve;
 
-pub use solve::{Partials, SingleSolve};
+pub use solve::SingleSolve;
 
 use crate::error::ParamError;
 use crate::excitation::{OrderCoeffs, SpeedProfile};
@@ -95,6 +95,14 @@ pub struct Linearization<R: Real> {
     pub fluid: FluidPartials<R>,
     /// `∂v̇/∂t = (dF/dt)/m + d(ü_b)/dt` (m/s³).
     pub dv_dt: R,
+}
+
+impl<R: Real> Linearization<R> {
+    /// `∂f/∂t`: only the acceleration depends on time explicitly.
+    pub fn time_derivative(&self) -> [R; SINGLE_STATES] {
+        let z = R::ZERO;
+        [z, self.dv_dt, z, z, z, z, z, z, z]
+    }
 }
 
 impl<R: Real> SingleMount<R> {
@@ -197,6 +205,34 @@ impl<R: Real, B: BaseMotion<R>> SingleMount<R, B> {
         [v, a, d0, d1, d2, d3, d4, d5, d6]
     }
 
+    /// The dense Jacobian `∂f/∂y` (row = equation) of the linearization `lin`:
+    /// eq. (10)'s row from `K_r`, `C_r` and `∂F_u/∂s`, the fluid rows from the
+    /// mount's partials.
+    pub fn dense_jacobian(&self, lin: &Linearization<R>) -> [[R; SINGLE_STATES]; SINGLE_STATES] {
+        let raw = self.hem.raw();
+        let inv_m = R::ONE / self.mass;
+        let mut jac = [[R::ZERO; SINGLE_STATES]; SINGLE_STATES];
+        let [x_row, v_row, fluid_rows @ ..] = &mut jac;
+        let [_, dx_dv, ..] = x_row;
+        *dx_dv = R::ONE;
+        let [dv_dx, dv_dv, dv_ds @ ..] = v_row;
+        *dv_dx = -raw.k_r * inv_m;
+        *dv_dv = -raw.c_r * inv_m;
+        for (o, &u) in dv_ds.iter_mut().zip(lin.fluid.upper.iter()) {
+            *o = -u * inv_m;
+        }
+        for ((row, d), &e) in fluid_rows
+            .iter_mut()
+            .zip(lin.fluid.ds_ds.iter())
+            .zip(lin.fluid.ds_dv.iter())
+        {
+            let [_, ds_dv, ds_ds @ ..] = row;
+            *ds_dv = e;
+            *ds_ds = *d;
+        }
+        jac
+    }
+
     /// `f(t, y)`, the mount's partial derivatives and `∂v̇/∂t`, in one pass, into
     /// `lin`: all partials, or with `varying_only` those that depend on the state
     /// (in a `lin` filled in full before for this model).
@@ -225,6 +261,7 @@ impl<R: Real, B: BaseMotion<R>> SingleMount<R, B> {
 }
 
 impl<R: Real, B: BaseMotion<R>> System<R, SINGLE_STATES> for SingleMount<R, B> {
+    #[inline(never)]
     fn rhs(&self, t: R, y: &[R; SINGLE_STATES], dydt: &mut [R; SINGLE_STATES]) {
         let [_, v, ..] = *y;
         let mut ds = [R::ZERO; HEM_STATES];
@@ -241,11 +278,8 @@ impl<R: Real, B: BaseMotion<R>> System<R, SINGLE_STATES> for SingleMount<R, B> {
     ) -> bool {
         let mut lin = Linearization::default();
         self.linearize(t, y, &mut lin, false);
-        *jac = Partials::of(self, &lin).dense();
-        *dfdt = [R::ZERO; SINGLE_STATES];
-        if let Some(d) = dfdt.get_mut(1) {
-            *d = lin.dv_dt;
-        }
+        *jac = self.dense_jacobian(&lin);
+        *dfdt = lin.time_derivative();
         true
     }
 }

@@ -22,7 +22,7 @@ use serde::Serialize;
 use crate::config::{Config, DecouplerKind};
 use crate::error::HemoptError;
 use crate::models::{self, ModelKind};
-use crate::vehicle::dynamics::{fluid_energy, Dynamics};
+use crate::vehicle::dynamics::Dynamics;
 use crate::vehicle::VehicleSystem;
 
 /// Which linearization of the decoupler.
@@ -250,7 +250,7 @@ fn describe(d: &Dynamics, re: &[f64], im: &[f64], lambda: Complex<f64>) -> Dampe
     for (i, (l, hem)) in d.st.links.iter().zip(&d.hems).enumerate() {
         if l.hydraulic {
             let e =
-                fluid_energy(hem, &d.fluid_state(re, i)) + fluid_energy(hem, &d.fluid_state(im, i));
+                hem.fluid_energy(&d.fluid_state(re, i)) + hem.fluid_energy(&d.fluid_state(im, i));
             fl.push((format!("fluid of mount {}", i + 1), e));
         }
     }

@@ -9,7 +9,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use hemopt_core::excitation::SpeedProfile;
-use hemopt_core::hem::{Decoupler, HemParams, HEM_STATES, P_1, P_2, P_B, Q_B, Q_D, Q_I};
+use hemopt_core::hem::{HemParams, HEM_STATES};
 use serde::Serialize;
 
 use super::algebra::{cross, dot, invert, mat3_vec, matmul, matvec};
@@ -84,20 +84,6 @@ pub struct Dynamics {
     road: Option<RoadLink>,
     /// The base's motion (model No. 2 on a moving base; none: the ground).
     pub(crate) base: Option<super::base::BaseLink>,
-}
-
-/// Fluid energy `½ Σ C P² + ½ Σ I Q²` of one mount (J).
-pub(crate) fn fluid_energy(hem: &HemParams<f64>, s: &[f64; HEM_STATES]) -> f64 {
-    let p = hem.raw();
-    let mut e = 0.5 * (p.c_1 * s[P_1] * s[P_1] + p.c_2 * s[P_2] * s[P_2]);
-    e += 0.5 * p.i_i * s[Q_I] * s[Q_I];
-    if p.decoupler != Decoupler::Locked {
-        e += 0.5 * p.i_d * s[Q_D] * s[Q_D];
-    }
-    if p.bell {
-        e += 0.5 * (p.c_b * s[P_B] * s[P_B] + p.i_b * s[Q_B] * s[Q_B]);
-    }
-    e
 }
 
 impl Dynamics {
@@ -357,7 +343,7 @@ impl Dynamics {
         let mut fl = 0.0;
         for (i, l) in self.st.links.iter().enumerate().take(MOUNTS) {
             if l.hydraulic {
-                fl += fluid_energy(&self.hems[i], &self.fluid_state(y, i));
+                fl += self.hems[i].fluid_energy(&self.fluid_state(y, i));
             }
         }
         kin + pot + fl
