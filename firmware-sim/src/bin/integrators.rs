@@ -64,12 +64,12 @@ mod fw {
             cal,
             "ecu",
             &m,
-            setup::integrator(),
+            setup::integrator,
             (t0, 20.0 * dt),
             y0,
             h,
         );
-        let dense = |method, h| Rosenbrock::<f32, SINGLE_STATES>::fixed(method, h);
+        let dense = |method, h| move || Rosenbrock::<f32, SINGLE_STATES>::fixed(method, h);
         let ros23 = dense(RosenbrockMethod::Ros23, h);
         run(clock, cal, "ros23_dense", &m, ros23, (t0, 10.0 * dt), y0, h);
         let rodas4 = dense(RosenbrockMethod::Rodas4, 2.0 * h);
@@ -88,7 +88,7 @@ mod fw {
             cal,
             "rk4",
             &m,
-            Rk4::new(5e-7),
+            || Rk4::new(5e-7),
             (t0, 2.0 * dt),
             y0,
             5e-7,
@@ -96,17 +96,20 @@ mod fw {
         Ok(())
     }
 
+    /// One bench: the integrator `make` builds (here, so that one integrator at a
+    /// time is on the stack) from `(t0, y0)` over `span`.
     #[allow(clippy::too_many_arguments)]
     fn run<I: Integrator<f32, SINGLE_STATES, SingleMount<f32>>>(
         clock: &Clock,
         cal: &Calibration,
         name: &str,
         sys: &SingleMount<f32>,
-        mut integ: I,
+        make: impl FnOnce() -> I,
         (t0, span): (f32, f32),
         y0: State,
         h: f32,
     ) {
+        let mut integ = make();
         let (mut t, mut y) = (t0, y0);
         let c0 = clock.now();
         let r = integ.advance(sys, &mut t, &mut y, t0 + span);
