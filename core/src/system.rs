@@ -11,7 +11,8 @@ pub trait System<R: Real, const N: usize> {
     fn rhs(&self, t: R, y: &[R; N], dydt: &mut [R; N]);
 
     /// The analytic Jacobian `∂f/∂y` into `jac` (row = equation) and `∂f/∂t` into
-    /// `dfdt`. Return `false` (the default) when the system has none: explicit
+    /// `dfdt`, every entry of both (they hold what the last call left). Return
+    /// `false` (the default) when the system has none: explicit
     /// methods still work, a stiff method then needs a structured solver of its own
     /// (see [`crate::ode::LinearSolve`]).
     fn jacobian(&self, _t: R, _y: &[R; N], _jac: &mut [[R; N]; N], _dfdt: &mut [R; N]) -> bool {

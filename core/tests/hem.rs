@@ -193,3 +193,42 @@ fn the_end_stop_holds_the_decoupler_near_its_travel_at_low_frequency() {
         "decoupler should reach its seat, got {xd_peak}"
     );
 }
+
+#[test]
+fn the_end_stop_and_its_partials_agree_with_central_differences() {
+    let hem = HemParams::new(HemRaw::<f64>::baseline()).unwrap();
+    let p = *hem.raw();
+    for (x_d, q_d) in [
+        (0.0, 0.0),
+        (3e-4, 2e-9),
+        (4.8e-4, 7e-9),
+        (-4.9e-4, -3e-9),
+        (4.9e-4, -5e-9),
+        (-2e-4, 4e-8),
+    ] {
+        let e = hem.end_stop(x_d, q_d);
+        // eq. (5), written here again
+        let exact = p.r_0 * ((x_d / p.x_0) * (q_d / p.q_0).atan()).exp();
+        assert!(
+            (e.resistance - exact).abs() <= 1e-12 * exact,
+            "{x_d} {q_d}: {} vs {exact}",
+            e.resistance
+        );
+        let (hq, hx) = (1e-6 * p.q_0, 1e-6 * p.x_0);
+        let r = |x: f64, q: f64| hem.end_stop(x, q).resistance;
+        let dq = (r(x_d, q_d + hq) - r(x_d, q_d - hq)) / (2.0 * hq);
+        let dx = (r(x_d + hx, q_d) - r(x_d - hx, q_d)) / (2.0 * hx);
+        let (de_dq, de_dx) = e.exponent_partials();
+        let (an_q, an_x) = (e.resistance * de_dq, e.resistance * de_dx);
+        for (name, an, fd) in [("Q_d", an_q, dq), ("X_d", an_x, dx)] {
+            assert!(
+                (an - fd).abs() <= 1e-6 * an.abs().max(fd.abs()) + 1e-9 * exact / hq.min(hx),
+                "∂/∂{name} at ({x_d}, {q_d}): {an:e} vs differences {fd:e}"
+            );
+        }
+    }
+    // Beyond the cap the term is held and its partials vanish.
+    let held = hem.end_stop(2.0 * p.x_dmax, 1e-6);
+    assert_eq!(held.resistance, p.r_0 * 60f64.exp());
+    assert_eq!(held.exponent_partials(), (0.0, 0.0));
+}

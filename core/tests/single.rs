@@ -1,6 +1,7 @@
 //! Model No. 3: its analytic Jacobian against central differences, the structured
-//! solve against a dense LU, and the ECU path (f32, fixed step, structured solve)
-//! against the f64 error-controlled reference.
+//! solve against a dense LU, its power balance with the mount's fluid energy, and
+//! the ECU path (f32, fixed step, structured solve) against the f64
+//! error-controlled reference.
 
 #![allow(
     clippy::unwrap_used,
@@ -231,4 +232,73 @@ fn ecu_path_tracks_the_adaptive_reference_in_f32() {
         .mean_square();
     let rel = (f64::from(j) - j_ref) / j_ref;
     assert!(rel.abs() < 1e-3, "J = {j} vs {j_ref}: {rel:e}");
+}
+
+#[test]
+fn the_energy_of_mass_rubber_and_fluid_changes_by_the_power_balance() {
+    // E = ½ m v² + ½ K_r x² + the mount's fluid energy; along f, eqs. (1)–(10) give
+    // dE/dt = F v − C_r v² − R_i,e Q_i² − R_d,e Q_d² − R_b,e q_rel (q_rel − A_b v),
+    // with q_rel = Q_b + A_b v and each R,e the resistance at the state (written
+    // here from the equations, not from the code). E is quadratic: the central
+    // difference along f is exact up to rounding.
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(5);
+    for raw in variants() {
+        let m = model(raw, [0.7, 1.4, 0.8, 1.6, 1.2]);
+        let hem = m.hem();
+        let p = *hem.raw();
+        let energy = |y: &[f64; SINGLE_STATES]| {
+            let [x, v, ..] = *y;
+            0.5 * m.mass() * v * v
+                + 0.5 * p.k_r * x * x
+                + hem.fluid_energy(&SingleMount::<f64>::fluid(y))
+        };
+        for _ in 0..50 {
+            let y = random_state(&mut rng);
+            let t = uniform(&mut rng, 0.0, 1.2);
+            let mut f = [0.0; SINGLE_STATES];
+            m.rhs(t, &y, &mut f);
+            let eps = 1e-4;
+            let (mut yp, mut ym) = (y, y);
+            for k in 0..SINGLE_STATES {
+                yp[k] += eps * f[k];
+                ym[k] -= eps * f[k];
+            }
+            let de = (energy(&yp) - energy(&ym)) / (2.0 * eps);
+            let [x_e, v, p_b, p_1, p_2, q_b, q_i, q_d, x_d] = y;
+            let r_i = p.r_i + p.r_i_turb * q_i.abs();
+            let mut power = m.force(t) * v - p.c_r * v * v - r_i * q_i * q_i;
+            power -= match raw.decoupler {
+                Decoupler::Locked => 0.0,
+                Decoupler::Free => p.r_d * q_d * q_d,
+                Decoupler::Nonlinear => {
+                    let stop = p.r_0 * ((x_d / p.x_0) * (q_d / p.q_0).atan()).exp();
+                    (p.r_d + p.r_d_turb * q_d.abs() + stop) * q_d * q_d
+                }
+            };
+            if raw.bell {
+                let q_rel = q_b + p.a_b * v;
+                power -= (p.r_b + p.r_b_turb * q_rel.abs()) * q_rel * q_b;
+            }
+            // The size of the balance: the power flows into each store.
+            let mut flows = [
+                p.k_r * x_e,
+                m.mass() * v,
+                p.c_1 * p_1,
+                p.c_2 * p_2,
+                p.i_i * q_i,
+                p.i_d * q_d,
+                0.0,
+                p.c_b * p_b,
+                p.i_b * q_b,
+            ];
+            for (w, k) in flows.iter_mut().zip([0, 1, 3, 4, 6, 7, 8, 2, 5]) {
+                *w = (*w * f[k]).abs();
+            }
+            let size: f64 = flows.iter().sum();
+            assert!(
+                (de - power).abs() <= 1e-9 * size,
+                "{raw:?}: dE/dt {de:e} against the power balance {power:e}"
+            );
+        }
+    }
 }

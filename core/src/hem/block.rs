@@ -11,8 +11,9 @@
 //!
 //! No pivoting: the `Q_b` pivot is at least 1 (`R_b > 0`), and the 2×2 and the
 //! scalar are solved exactly; a zero or non-finite pivot (or one so small that its
-//! reciprocal overflows) is reported as a singular block, as a dense LU would. Written here rather than taken from a crate because
-//! it is this mount's own sparsity, in `no_std` without allocation.
+//! reciprocal overflows) is reported as a singular block, as a dense LU would.
+//! Written here rather than taken from a crate because it is this mount's own
+//! sparsity, in `no_std` without allocation.
 
 use super::{HEM_STATES, P_1, P_2, P_B, Q_B, Q_D, Q_I, X_D};
 use crate::real::Real;

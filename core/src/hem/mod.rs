@@ -12,8 +12,9 @@
 //! [`X_D`]). With the bell plate disabled, `P_b` and `Q_b` stay zero and the model
 //! is the classical inertia-track-and-decoupler mount.
 //!
-//! Files: this one holds the state, the validated parameters and eqs. (1)–(9) with
-//! their partial derivatives and the fluid's energy; `block.rs` the mount's block of a Rosenbrock matrix,
+//! Files: this one holds the state, the validated parameters, eqs. (1)–(9) with
+//! their partial derivatives and the fluid's energy; `block.rs` the mount's block
+//! of a Rosenbrock matrix,
 //! solved along its sparsity; `params.rs` the raw parameters, their baseline and
 //! their validation; `design.rs` the paper's design ratios; `shaker.rs` the mount on
 //! a test rig.
@@ -78,64 +79,64 @@ pub struct FluidPartials<R: Real> {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HemParams<R: Real> {
     raw: HemRaw<R>,
-    k: Derived<R>,
+    areas: Areas<R>,
 }
 
-/// What eqs. (1)–(9) use of the parameters beyond their values, computed once at
-/// validation: the pumping areas and the reciprocals of the compliances, inertias
-/// and scales the equations divide by (a division costs 14 cycles on a
-/// Cortex-M4F, a multiplication one).
+/// The pumping areas of eqs. (1), (2) and (9), computed once at validation:
+/// `A_m − A_b` (`A_m` without the bell plate) and `A_p − (A_m − A_b)` (zero).
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Derived<R: Real> {
-    /// `A_m − A_b` (`A_m` without the bell plate) and `A_p − (A_m − A_b)` (zero).
+struct Areas<R: Real> {
     a_u: R,
     a_bp: R,
-    inv_c_1: R,
-    inv_c_2: R,
-    inv_c_b: R,
-    inv_i_i: R,
-    inv_i_d: R,
-    inv_i_b: R,
-    inv_a_d: R,
-    inv_x_0: R,
-    inv_q_0: R,
 }
 
-impl<R: Real> Derived<R> {
-    /// For validated values (every divisor positive).
+impl<R: Real> Areas<R> {
     fn of(p: &HemRaw<R>) -> Self {
-        let inv = |x: R| R::ONE / x;
-        let (a_u, a_bp) = if p.bell {
-            (p.a_m - p.a_b, p.a_p - (p.a_m - p.a_b))
+        if p.bell {
+            Areas {
+                a_u: p.a_m - p.a_b,
+                a_bp: p.a_p - (p.a_m - p.a_b),
+            }
         } else {
-            (p.a_m, R::ZERO)
-        };
-        Derived {
-            a_u,
-            a_bp,
-            inv_c_1: inv(p.c_1),
-            inv_c_2: inv(p.c_2),
-            inv_c_b: inv(p.c_b),
-            inv_i_i: inv(p.i_i),
-            inv_i_d: inv(p.i_d),
-            inv_i_b: inv(p.i_b),
-            inv_a_d: inv(p.a_d),
-            inv_x_0: inv(p.x_0),
-            inv_q_0: inv(p.q_0),
+            Areas {
+                a_u: p.a_m,
+                a_bp: R::ZERO,
+            }
         }
     }
 }
 
-/// The end-stop term of eq. (5) at one disc state: the resistance
-/// `R_0·e^E`, `E = min((X_d/X_0)·atan(Q_d/Q_0), cap)`, and its partial derivatives.
+/// The end-stop term of eq. (5) at one disc state: the resistance `R_0·e^E`,
+/// `E = min((X_d/X_0)·atan(Q_d/Q_0), cap)`, and what the partial derivatives of `E`
+/// take ([`EndStop::exponent_partials`], computed only where a Jacobian needs them).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EndStop<R: Real> {
     /// `R_0·e^E` (N·s/m⁵).
     pub resistance: R,
-    /// `∂(R_0·e^E)/∂Q_d` (N·s²/m⁸); zero where the cap holds.
-    pub d_dq: R,
-    /// `∂(R_0·e^E)/∂X_d` (N·s/m⁶); zero where the cap holds.
-    pub d_dx: R,
+    /// `Q_d/Q_0`, `X_d/X_0`, `atan(Q_d/Q_0)`, `Q_0`, `X_0`.
+    u: R,
+    xr: R,
+    atan_u: R,
+    q_0: R,
+    x_0: R,
+    /// The exponent is held at the cap.
+    held: bool,
+}
+
+impl<R: Real> EndStop<R> {
+    /// `∂E/∂Q_d = (X_d/X_0)/(Q_0·(1 + (Q_d/Q_0)²))` (s/m³) and
+    /// `∂E/∂X_d = atan(Q_d/Q_0)/X_0` (1/m); both zero where the cap holds.
+    pub fn exponent_partials(&self) -> (R, R) {
+        if self.held {
+            (R::ZERO, R::ZERO)
+        } else {
+            let u = self.u;
+            (
+                self.xr / (self.q_0 * (R::ONE + u * u)),
+                self.atan_u / self.x_0,
+            )
+        }
+    }
 }
 
 /// The largest exponent the end-stop term of eq. (5) may reach; beyond it the term
@@ -146,7 +147,7 @@ impl<R: Real> HemParams<R> {
     fn of_valid(raw: HemRaw<R>) -> Self {
         HemParams {
             raw,
-            k: Derived::of(&raw),
+            areas: Areas::of(&raw),
         }
     }
 
@@ -158,37 +159,32 @@ impl<R: Real> HemParams<R> {
     /// Area pumping into the upper chamber, `A_m − A_b` (m²) (eq. (2)); `A_m` with
     /// the bell plate disabled.
     pub fn upper_pumping_area(&self) -> R {
-        self.k.a_u
+        self.areas.a_u
     }
 
     /// Area pumping into the bell chamber, `A_p − (A_m − A_b)` (m²) (eqs. (1), (9));
     /// zero with the bell plate disabled.
     pub fn bell_pumping_area(&self) -> R {
-        self.k.a_bp
+        self.areas.a_bp
     }
 
     /// The end-stop term of eq. (5) at disc displacement `x_d` (m) and flow `q_d`
-    /// (m³/s), with its partial derivatives.
+    /// (m³/s).
     pub fn end_stop(&self, x_d: R, q_d: R) -> EndStop<R> {
         let p = &self.raw;
-        let u = q_d * self.k.inv_q_0;
-        let a = u.atan();
-        let xr = x_d * self.k.inv_x_0;
-        let e = xr * a;
+        let u = q_d / p.q_0;
+        let atan_u = u.atan();
+        let xr = x_d / p.x_0;
+        let e = xr * atan_u;
         let cap = R::of(END_STOP_EXPONENT_CAP);
-        if e < cap {
-            let r = p.r_0 * e.exp();
-            EndStop {
-                resistance: r,
-                d_dq: r * xr * self.k.inv_q_0 / (R::ONE + u * u),
-                d_dx: r * a * self.k.inv_x_0,
-            }
-        } else {
-            EndStop {
-                resistance: p.r_0 * cap.exp(),
-                d_dq: R::ZERO,
-                d_dx: R::ZERO,
-            }
+        EndStop {
+            resistance: p.r_0 * R::min_of(e, cap).exp(),
+            u,
+            xr,
+            atan_u,
+            q_0: p.q_0,
+            x_0: p.x_0,
+            held: !(e < cap),
         }
     }
 
@@ -267,7 +263,7 @@ impl<R: Real> HemParams<R> {
         xe_dot: R,
         jp: Option<(&mut FluidPartials<R>, bool)>,
     ) -> [R; HEM_STATES] {
-        let (p, k) = (&self.raw, &self.k);
+        let p = &self.raw;
         let two = R::of(2.0);
         let [p_b, p_1, p_2, q_b, q_i, q_d, x_d] = *s;
         let (q_b, p_b) = if p.bell {
@@ -278,74 +274,76 @@ impl<R: Real> HemParams<R> {
         let moving = p.decoupler != Decoupler::Locked;
         let q_d = if moving { q_d } else { R::ZERO };
         // (4) inertia track; ∂(R Q_i)/∂Q_i = R_i + 2 R'_i |Q_i|
-        let dq_i = (p_1 - p_2 - (p.r_i + p.r_i_turb * q_i.abs()) * q_i) * k.inv_i_i;
+        let dq_i = (p_1 - p_2 - (p.r_i + p.r_i_turb * q_i.abs()) * q_i) / p.i_i;
         let r_qi = p.r_i + two * p.r_i_turb * q_i.abs();
-        // (5) decoupler: R = R_d + R'_d |Q_d| + the end stop;
-        // `r_qd`, `r_xd`: ∂(R·Q_d)/∂Q_d and ∂(R·Q_d)/∂X_d.
-        let (dq_d, dx_d, r_qd, r_xd) = match p.decoupler {
-            Decoupler::Locked => (R::ZERO, R::ZERO, R::ZERO, R::ZERO),
-            Decoupler::Free => (
-                (p_1 - p_2 - p.r_d * q_d) * k.inv_i_d,
-                q_d * k.inv_a_d,
-                p.r_d,
-                R::ZERO,
-            ),
+        // (5) decoupler: R = R_d + R'_d |Q_d| + the end stop
+        let (dq_d, dx_d, stop) = match p.decoupler {
+            Decoupler::Locked => (R::ZERO, R::ZERO, None),
+            Decoupler::Free => ((p_1 - p_2 - p.r_d * q_d) / p.i_d, q_d / p.a_d, None),
             Decoupler::Nonlinear => {
-                let end = self.end_stop(x_d, q_d);
-                let r = p.r_d + p.r_d_turb * q_d.abs() + end.resistance;
-                (
-                    (p_1 - p_2 - r * q_d) * k.inv_i_d,
-                    q_d * k.inv_a_d,
-                    p.r_d + two * p.r_d_turb * q_d.abs() + end.resistance + q_d * end.d_dq,
-                    q_d * end.d_dx,
-                )
+                let stop = self.end_stop(x_d, q_d);
+                let r = p.r_d + p.r_d_turb * q_d.abs() + stop.resistance;
+                ((p_1 - p_2 - r * q_d) / p.i_d, q_d / p.a_d, Some(stop))
             }
         };
         // (6) bell passage, relative flow through the gap Q_b + A_b ẋ_e; (1) bell chamber
-        let (a_u, a_bp) = (k.a_u, k.a_bp);
+        let Areas { a_u, a_bp } = self.areas;
         let (dp_b, dq_b, r_qb) = if p.bell {
             let q_rel = q_b + p.a_b * xe_dot;
-            let dq_b = (p_1 - p_b - (p.r_b + p.r_b_turb * q_rel.abs()) * q_rel) * k.inv_i_b;
-            let dp_b = (q_b + a_bp * xe_dot) * k.inv_c_b;
+            let dq_b = (p_1 - p_b - (p.r_b + p.r_b_turb * q_rel.abs()) * q_rel) / p.i_b;
+            let dp_b = (q_b + a_bp * xe_dot) / p.c_b;
             (dp_b, dq_b, p.r_b + two * p.r_b_turb * q_rel.abs())
         } else {
             (R::ZERO, R::ZERO, R::ZERO)
         };
         // (2) upper chamber, (3) lower chamber
-        let dp_1 = (a_u * xe_dot - q_b - q_i - q_d) * k.inv_c_1;
-        let dp_2 = (q_i + q_d) * k.inv_c_2;
+        let dp_1 = (a_u * xe_dot - q_b - q_i - q_d) / p.c_1;
+        let dp_2 = (q_i + q_d) / p.c_2;
         if let Some((j, constants)) = jp {
+            let one = R::ONE;
             let d = &mut j.ds_ds;
             // rows [P_B, P_1, P_2, Q_B, Q_I, Q_D, X_D], columns likewise
             // State-dependent: the flow-dependent diagonals and the end stop.
             if p.bell {
-                d[Q_B][Q_B] = -r_qb * k.inv_i_b;
-                j.ds_dv[Q_B] = -r_qb * p.a_b * k.inv_i_b;
+                d[Q_B][Q_B] = -r_qb / p.i_b;
+                j.ds_dv[Q_B] = -r_qb * p.a_b / p.i_b;
             }
-            d[Q_I][Q_I] = -r_qi * k.inv_i_i;
+            d[Q_I][Q_I] = -r_qi / p.i_i;
             if moving {
-                d[Q_D][Q_D] = -r_qd * k.inv_i_d;
-                d[Q_D][X_D] = -r_xd * k.inv_i_d;
+                // ∂(R·Q_d)/∂Q_d and ∂(R·Q_d)/∂X_d
+                let (r_qd, r_xd) = match stop {
+                    Some(e) => {
+                        let (de_dq, de_dx) = e.exponent_partials();
+                        let r_end = e.resistance;
+                        (
+                            p.r_d + two * p.r_d_turb * q_d.abs() + r_end * (one + q_d * de_dq),
+                            q_d * r_end * de_dx,
+                        )
+                    }
+                    None => (p.r_d, R::ZERO),
+                };
+                d[Q_D][Q_D] = -r_qd / p.i_d;
+                d[Q_D][X_D] = -r_xd / p.i_d;
             }
             if constants {
                 if p.bell {
-                    d[P_B][Q_B] = k.inv_c_b;
-                    j.ds_dv[P_B] = a_bp * k.inv_c_b;
-                    d[P_1][Q_B] = -k.inv_c_1;
-                    d[Q_B][P_B] = -k.inv_i_b;
-                    d[Q_B][P_1] = k.inv_i_b;
+                    d[P_B][Q_B] = one / p.c_b;
+                    j.ds_dv[P_B] = a_bp / p.c_b;
+                    d[P_1][Q_B] = -one / p.c_1;
+                    d[Q_B][P_B] = -one / p.i_b;
+                    d[Q_B][P_1] = one / p.i_b;
                 }
-                d[P_1][Q_I] = -k.inv_c_1;
-                j.ds_dv[P_1] = a_u * k.inv_c_1;
-                d[P_2][Q_I] = k.inv_c_2;
-                d[Q_I][P_1] = k.inv_i_i;
-                d[Q_I][P_2] = -k.inv_i_i;
+                d[P_1][Q_I] = -one / p.c_1;
+                j.ds_dv[P_1] = a_u / p.c_1;
+                d[P_2][Q_I] = one / p.c_2;
+                d[Q_I][P_1] = one / p.i_i;
+                d[Q_I][P_2] = -one / p.i_i;
                 if moving {
-                    d[P_1][Q_D] = -k.inv_c_1;
-                    d[P_2][Q_D] = k.inv_c_2;
-                    d[Q_D][P_1] = k.inv_i_d;
-                    d[Q_D][P_2] = -k.inv_i_d;
-                    d[X_D][Q_D] = k.inv_a_d;
+                    d[P_1][Q_D] = -one / p.c_1;
+                    d[P_2][Q_D] = one / p.c_2;
+                    d[Q_D][P_1] = one / p.i_d;
+                    d[Q_D][P_2] = -one / p.i_d;
+                    d[X_D][Q_D] = one / p.a_d;
                 }
                 // (9) F_u = A_u P_1 + A_bp P_b
                 j.upper[P_1] = a_u;
@@ -419,8 +417,8 @@ impl<R: Real> HemParams<R> {
     /// Energy stored in the fluid (J): `½ C P²` of each chamber and `½ I Q²` of each
     /// passage this mount has (the bell chamber and passage with the bell plate,
     /// the decoupler's flow unless it is locked; the disc itself stores none, eq. (6)
-    /// has no spring). With the rubber's `½ K_r x_e²` and the masses' kinetic
-    /// energy, what eqs. (1)–(9) only dissipate when nothing drives them.
+    /// has no spring). The models add it to the kinetic energy of their masses and
+    /// the elastic energy of their springs.
     pub fn fluid_energy(&self, s: &[R; HEM_STATES]) -> R {
         let p = &self.raw;
         let half = R::of(0.5);

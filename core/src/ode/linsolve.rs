@@ -5,7 +5,8 @@
 //! [`DenseLu`] does it for any [`System`] with an analytic Jacobian. A model whose
 //! Jacobian has structure (the mounts' fluid blocks, the mechanical Schur
 //! complement) implements the trait for itself and solves in a fraction of the
-//! dense work: model No. 3 in `single/solve.rs`, the vehicle models in the host.
+//! dense work: model No. 3 in `single/solve.rs`, the vehicle models in the host,
+//! both through the mount's `FluidBlock`.
 
 use crate::error::OdeError;
 use crate::linalg::{lu_factor, lu_solve};
@@ -15,7 +16,7 @@ use crate::system::System;
 /// Jacobian evaluation, factorization and solve of `W = I − γJ` for systems `S`.
 pub trait LinearSolve<R: Real, const N: usize, S: System<R, N> + ?Sized> {
     /// Evaluate what the solver needs of `J = ∂f/∂y` at `(t, y)`, and `∂f/∂t` into
-    /// `dfdt`.
+    /// `dfdt` (every entry: it holds the last step's).
     fn jacobian(&mut self, sys: &S, t: R, y: &[R; N], dfdt: &mut [R; N]) -> Result<(), OdeError>;
 
     /// `f(t, y)` into `f` together with [`jacobian`](Self::jacobian); a solver that

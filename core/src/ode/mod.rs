@@ -93,6 +93,7 @@ fn fixed_substeps<R: Real>(span: R, h: R) -> (u64, R) {
     (n, span / R::of(n as f64))
 }
 
+#[inline]
 fn first_non_finite<R: Real, const N: usize>(y: &[R; N]) -> Option<usize> {
     // One pass without branches first: `v·0` is zero for a finite `v`, NaN otherwise.
     let probe = y.iter().fold(R::ZERO, |a, &v| a + v * R::ZERO);

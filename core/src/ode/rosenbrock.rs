@@ -301,6 +301,7 @@ impl<R: Real, const N: usize, L> Rosenbrock<R, N, L> {
                 .iter()
                 .zip(self.tab.d2.iter())
                 .zip(self.tab.d3.iter())
+                .take(self.tab.stages)
             {
                 for ((a, b), &v) in w2.iter_mut().zip(w3.iter_mut()).zip(ui.iter()) {
                     *a += d2 * v;

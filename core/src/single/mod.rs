@@ -81,8 +81,6 @@ impl<R: Real, B: BaseMotion<R> + ?Sized> BaseMotion<R> for &B {
 pub struct SingleMount<R: Real, B = StillBase> {
     hem: HemParams<R>,
     mass: R,
-    /// `1/m`, for the equations (a division costs 14 cycles on a Cortex-M4F).
-    inv_mass: R,
     forcing: OrderCoeffs<R>,
     profile: SpeedProfile<R>,
     base: B,
@@ -127,7 +125,6 @@ impl<R: Real> SingleMount<R> {
         Ok(SingleMount {
             hem,
             mass,
-            inv_mass: R::ONE / mass,
             forcing,
             profile,
             base: StillBase,
@@ -139,7 +136,6 @@ impl<R: Real> SingleMount<R> {
         SingleMount {
             hem: self.hem,
             mass: self.mass,
-            inv_mass: self.inv_mass,
             forcing: self.forcing,
             profile: self.profile,
             base,
@@ -155,10 +151,6 @@ impl<R: Real, B: BaseMotion<R>> SingleMount<R, B> {
     /// The supported mass m (kg).
     pub fn mass(&self) -> R {
         self.mass
-    }
-    /// `1/m` (1/kg).
-    pub fn inv_mass(&self) -> R {
-        self.inv_mass
     }
     /// Excitation along the compression direction (eq. (11) coefficients, N·s²).
     pub fn forcing(&self) -> &OrderCoeffs<R> {
@@ -208,7 +200,7 @@ impl<R: Real, B: BaseMotion<R>> SingleMount<R, B> {
         ds: &[R; HEM_STATES],
     ) -> [R; SINGLE_STATES] {
         let [x, v, ..] = *y;
-        let a = (force - self.hem.upper_force(&Self::fluid(y), x, v)) * self.inv_mass + base_acc;
+        let a = (force - self.hem.upper_force(&Self::fluid(y), x, v)) / self.mass + base_acc;
         let [d0, d1, d2, d3, d4, d5, d6] = *ds;
         [v, a, d0, d1, d2, d3, d4, d5, d6]
     }
@@ -218,7 +210,7 @@ impl<R: Real, B: BaseMotion<R>> SingleMount<R, B> {
     /// mount's partials.
     pub fn dense_jacobian(&self, lin: &Linearization<R>) -> [[R; SINGLE_STATES]; SINGLE_STATES] {
         let raw = self.hem.raw();
-        let inv_m = self.inv_mass;
+        let inv_m = R::ONE / self.mass;
         let mut jac = [[R::ZERO; SINGLE_STATES]; SINGLE_STATES];
         let [x_row, v_row, fluid_rows @ ..] = &mut jac;
         let [_, dx_dv, ..] = x_row;
@@ -264,11 +256,14 @@ impl<R: Real, B: BaseMotion<R>> SingleMount<R, B> {
         let (force, rate) = self.forcing.value_and_rate(&self.profile.phase(t));
         let (base_acc, base_jerk) = self.base.acceleration(t);
         lin.f = self.eval(force, base_acc, y, &ds);
-        lin.dv_dt = rate * self.inv_mass + base_jerk;
+        lin.dv_dt = rate / self.mass + base_jerk;
     }
 }
 
 impl<R: Real, B: BaseMotion<R>> System<R, SINGLE_STATES> for SingleMount<R, B> {
+    // Not inlined into the Rosenbrock engine's stage loop, where it made the
+    // compiler spill the loop's values (measured on the Cortex-M4F: 70 instructions
+    // per ECU step more).
     #[inline(never)]
     fn rhs(&self, t: R, y: &[R; SINGLE_STATES], dydt: &mut [R; SINGLE_STATES]) {
         let [_, v, ..] = *y;

@@ -42,7 +42,7 @@ struct Mechanics<R: Real> {
 impl<R: Real> Mechanics<R> {
     fn of<B: BaseMotion<R>>(m: &SingleMount<R, B>, lin: &Linearization<R>) -> Self {
         let raw = m.hem().raw();
-        let inv_m = m.inv_mass();
+        let inv_m = R::ONE / m.mass();
         let u = &lin.fluid.upper;
         Mechanics {
             a_x: -raw.k_r * inv_m,
