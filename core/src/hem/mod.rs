@@ -184,7 +184,7 @@ impl<R: Real> HemParams<R> {
             atan_u,
             q_0: p.q_0,
             x_0: p.x_0,
-            held: !(e < cap),
+            held: e.partial_cmp(&cap) != Some(core::cmp::Ordering::Less),
         }
     }
 
