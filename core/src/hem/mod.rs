@@ -12,8 +12,9 @@
 //! [`X_D`]). With the bell plate disabled, `P_b` and `Q_b` stay zero and the model
 //! is the classical inertia-track-and-decoupler mount.
 //!
-//! Files: this one holds the state, the validated parameters and eqs. (1)–(9) with
-//! their partial derivatives; `block.rs` the mount's block of a Rosenbrock matrix,
+//! Files: this one holds the state, the validated parameters, eqs. (1)–(9) with
+//! their partial derivatives and the fluid's energy; `block.rs` the mount's block
+//! of a Rosenbrock matrix,
 //! solved along its sparsity; `params.rs` the raw parameters, their baseline and
 //! their validation; `design.rs` the paper's design ratios; `shaker.rs` the mount on
 //! a test rig.
@@ -25,6 +26,7 @@ mod design;
 mod params;
 mod shaker;
 
+pub(crate) use block::regular_pivots;
 pub use block::FluidBlock;
 pub use design::{
     Design, DesignRatios, DESIGN_INDICES, DESIGN_NAMES, N_DESIGN, RATIO_MAX, RATIO_MIN,
@@ -77,12 +79,78 @@ pub struct FluidPartials<R: Real> {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HemParams<R: Real> {
     raw: HemRaw<R>,
+    areas: Areas<R>,
+}
+
+/// The pumping areas of eqs. (1), (2) and (9), computed once at validation:
+/// `A_m − A_b` (`A_m` without the bell plate) and `A_p − (A_m − A_b)` (zero).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Areas<R: Real> {
+    a_u: R,
+    a_bp: R,
+}
+
+impl<R: Real> Areas<R> {
+    fn of(p: &HemRaw<R>) -> Self {
+        if p.bell {
+            Areas {
+                a_u: p.a_m - p.a_b,
+                a_bp: p.a_p - (p.a_m - p.a_b),
+            }
+        } else {
+            Areas {
+                a_u: p.a_m,
+                a_bp: R::ZERO,
+            }
+        }
+    }
+}
+
+/// The end-stop term of eq. (5) at one disc state: the resistance `R_0·e^E`,
+/// `E = min((X_d/X_0)·atan(Q_d/Q_0), cap)`, and what the partial derivatives of `E`
+/// take ([`EndStop::exponent_partials`], computed only where a Jacobian needs them).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EndStop<R: Real> {
+    /// `R_0·e^E` (N·s/m⁵).
+    pub resistance: R,
+    /// `Q_d/Q_0`, `X_d/X_0`, `atan(Q_d/Q_0)`, `Q_0`, `X_0`.
+    u: R,
+    xr: R,
+    atan_u: R,
+    q_0: R,
+    x_0: R,
+    /// The exponent is held at the cap.
+    held: bool,
+}
+
+impl<R: Real> EndStop<R> {
+    /// `∂E/∂Q_d = (X_d/X_0)/(Q_0·(1 + (Q_d/Q_0)²))` (s/m³) and
+    /// `∂E/∂X_d = atan(Q_d/Q_0)/X_0` (1/m); both zero where the cap holds.
+    pub fn exponent_partials(&self) -> (R, R) {
+        if self.held {
+            (R::ZERO, R::ZERO)
+        } else {
+            let u = self.u;
+            (
+                self.xr / (self.q_0 * (R::ONE + u * u)),
+                self.atan_u / self.x_0,
+            )
+        }
+    }
 }
 
 /// The largest exponent the end-stop term of eq. (5) may reach; beyond it the term
 /// is held (e^60 ≈ 1.1e26 keeps `R_0·e^x·Q_d` finite in f32 and f64).
 pub const END_STOP_EXPONENT_CAP: f64 = 60.0;
 impl<R: Real> HemParams<R> {
+    /// Validated raw values into parameters (see [`HemParams::new`]).
+    fn of_valid(raw: HemRaw<R>) -> Self {
+        HemParams {
+            raw,
+            areas: Areas::of(&raw),
+        }
+    }
+
     /// The validated values.
     pub fn raw(&self) -> &HemRaw<R> {
         &self.raw
@@ -91,28 +159,33 @@ impl<R: Real> HemParams<R> {
     /// Area pumping into the upper chamber, `A_m − A_b` (m²) (eq. (2)); `A_m` with
     /// the bell plate disabled.
     pub fn upper_pumping_area(&self) -> R {
-        if self.raw.bell {
-            self.raw.a_m - self.raw.a_b
-        } else {
-            self.raw.a_m
-        }
+        self.areas.a_u
     }
 
-    /// Area pumping into the bell chamber, `A_p − (A_m − A_b)` (m²) (eqs. (1), (9)).
+    /// Area pumping into the bell chamber, `A_p − (A_m − A_b)` (m²) (eqs. (1), (9));
+    /// zero with the bell plate disabled.
     pub fn bell_pumping_area(&self) -> R {
-        if self.raw.bell {
-            self.raw.a_p - (self.raw.a_m - self.raw.a_b)
-        } else {
-            R::ZERO
-        }
+        self.areas.a_bp
     }
 
-    /// End-stop resistance `R_0·exp((X_d/X_0)·atan(Q_d/Q_0))` of eq. (5) (N·s/m⁵).
-    pub fn end_stop_resistance(&self, x_d: R, q_d: R) -> R {
+    /// The end-stop term of eq. (5) at disc displacement `x_d` (m) and flow `q_d`
+    /// (m³/s).
+    pub fn end_stop(&self, x_d: R, q_d: R) -> EndStop<R> {
         let p = &self.raw;
-        let expo = (x_d / p.x_0) * (q_d / p.q_0).atan();
-        let expo = R::min_of(expo, R::of(END_STOP_EXPONENT_CAP));
-        p.r_0 * expo.exp()
+        let u = q_d / p.q_0;
+        let atan_u = u.atan();
+        let xr = x_d / p.x_0;
+        let e = xr * atan_u;
+        let cap = R::of(END_STOP_EXPONENT_CAP);
+        EndStop {
+            resistance: p.r_0 * R::min_of(e, cap).exp(),
+            u,
+            xr,
+            atan_u,
+            q_0: p.q_0,
+            x_0: p.x_0,
+            held: e.partial_cmp(&cap) != Some(core::cmp::Ordering::Less),
+        }
     }
 
     /// Equivalent decoupler area `A_d-fnc` of eq. (8) (m²).
@@ -203,40 +276,18 @@ impl<R: Real> HemParams<R> {
         // (4) inertia track; ∂(R Q_i)/∂Q_i = R_i + 2 R'_i |Q_i|
         let dq_i = (p_1 - p_2 - (p.r_i + p.r_i_turb * q_i.abs()) * q_i) / p.i_i;
         let r_qi = p.r_i + two * p.r_i_turb * q_i.abs();
-        // (5) decoupler: R = R_d + R'_d |Q_d| + R_0 e^E, E = min((X_d/X_0)·atan(Q_d/Q_0), cap);
-        // `r_qd`, `r_xd`: ∂(R·Q_d)/∂Q_d and ∂(R·Q_d)/∂X_d.
-        let (dq_d, dx_d, r_qd, r_xd) = match p.decoupler {
-            Decoupler::Locked => (R::ZERO, R::ZERO, R::ZERO, R::ZERO),
-            Decoupler::Free => (
-                (p_1 - p_2 - p.r_d * q_d) / p.i_d,
-                q_d / p.a_d,
-                p.r_d,
-                R::ZERO,
-            ),
+        // (5) decoupler: R = R_d + R'_d |Q_d| + the end stop
+        let (dq_d, dx_d, stop) = match p.decoupler {
+            Decoupler::Locked => (R::ZERO, R::ZERO, None),
+            Decoupler::Free => ((p_1 - p_2 - p.r_d * q_d) / p.i_d, q_d / p.a_d, None),
             Decoupler::Nonlinear => {
-                let u = q_d / p.q_0;
-                let a = u.atan();
-                let xr = x_d / p.x_0;
-                let e_raw = xr * a;
-                let cap = R::of(END_STOP_EXPONENT_CAP);
-                let r_end = p.r_0 * R::min_of(e_raw, cap).exp();
-                let r = p.r_d + p.r_d_turb * q_d.abs() + r_end;
-                let (de_dq, de_dx) = if e_raw < cap {
-                    (xr / (p.q_0 * (R::ONE + u * u)), a / p.x_0)
-                } else {
-                    (R::ZERO, R::ZERO)
-                };
-                (
-                    (p_1 - p_2 - r * q_d) / p.i_d,
-                    q_d / p.a_d,
-                    p.r_d + two * p.r_d_turb * q_d.abs() + r_end * (R::ONE + q_d * de_dq),
-                    q_d * r_end * de_dx,
-                )
+                let stop = self.end_stop(x_d, q_d);
+                let r = p.r_d + p.r_d_turb * q_d.abs() + stop.resistance;
+                ((p_1 - p_2 - r * q_d) / p.i_d, q_d / p.a_d, Some(stop))
             }
         };
         // (6) bell passage, relative flow through the gap Q_b + A_b ẋ_e; (1) bell chamber
-        let a_u = self.upper_pumping_area();
-        let a_bp = self.bell_pumping_area();
+        let Areas { a_u, a_bp } = self.areas;
         let (dp_b, dq_b, r_qb) = if p.bell {
             let q_rel = q_b + p.a_b * xe_dot;
             let dq_b = (p_1 - p_b - (p.r_b + p.r_b_turb * q_rel.abs()) * q_rel) / p.i_b;
@@ -259,6 +310,18 @@ impl<R: Real> HemParams<R> {
             }
             d[Q_I][Q_I] = -r_qi / p.i_i;
             if moving {
+                // ∂(R·Q_d)/∂Q_d and ∂(R·Q_d)/∂X_d
+                let (r_qd, r_xd) = match stop {
+                    Some(e) => {
+                        let (de_dq, de_dx) = e.exponent_partials();
+                        let r_end = e.resistance;
+                        (
+                            p.r_d + two * p.r_d_turb * q_d.abs() + r_end * (one + q_d * de_dq),
+                            q_d * r_end * de_dx,
+                        )
+                    }
+                    None => (p.r_d, R::ZERO),
+                };
                 d[Q_D][Q_D] = -r_qd / p.i_d;
                 d[Q_D][X_D] = -r_xd / p.i_d;
             }
@@ -349,6 +412,26 @@ impl<R: Real> HemParams<R> {
     /// Force with which the mount resists the motion of its upper end, eq. (9) (N).
     pub fn upper_force(&self, s: &[R; HEM_STATES], xe: R, xe_dot: R) -> R {
         self.rubber_force(xe, xe_dot) + self.fluid_upper_force(s)
+    }
+
+    /// Energy stored in the fluid (J): `½ C P²` of each chamber and `½ I Q²` of each
+    /// passage this mount has (the bell chamber and passage with the bell plate,
+    /// the decoupler's flow unless it is locked; the disc itself stores none, eq. (6)
+    /// has no spring). The models add it to the kinetic energy of their masses and
+    /// the elastic energy of their springs.
+    pub fn fluid_energy(&self, s: &[R; HEM_STATES]) -> R {
+        let p = &self.raw;
+        let half = R::of(0.5);
+        let [p_b, p_1, p_2, q_b, q_i, q_d, _] = *s;
+        let mut e = half * (p.c_1 * p_1 * p_1 + p.c_2 * p_2 * p_2);
+        e += half * p.i_i * q_i * q_i;
+        if p.decoupler != Decoupler::Locked {
+            e += half * p.i_d * q_d * q_d;
+        }
+        if p.bell {
+            e += half * (p.c_b * p_b * p_b + p.i_b * q_b * q_b);
+        }
+        e
     }
 
     /// Absolute tolerances of the fluid states for an expected stroke `x_ref` (m):
