@@ -1,7 +1,5 @@
 //! `hemopt dts-bench`: DTS on a classical test function, many runs.
 
-use std::fmt::Write as _;
-
 use clap::Args;
 
 use super::{args, Ctx};
@@ -48,42 +46,8 @@ pub fn run(ctx: &Ctx, a: &DtsBenchArgs) -> Result<(), HemoptError> {
     drop(bar);
     let r = r?;
     if ctx.json {
-        let v = serde_json::to_value(&r).map_err(|e| HemoptError::Output {
-            path: "standard output".into(),
-            message: e.to_string(),
-        })?;
-        return emit_json(&v);
+        emit_json(&r)
+    } else {
+        emit(&crate::report::dts_bench::text(&r))
     }
-    let opt = |v: Option<f64>| v.map_or("-".to_string(), |x| format!("{x:.1}"));
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "DTS on {} ({}, {} variables): {} runs from seed {}{}",
-        r.function,
-        r.label,
-        r.dimension,
-        r.runs,
-        r.seed,
-        r.budget
-            .map_or(String::new(), |b| format!(", budget {b} per run"))
-    );
-    let _ = writeln!(
-        s,
-        "  success rate             {:.1} % ({} runs)",
-        100.0 * r.success_rate,
-        r.successes
-    );
-    let _ = writeln!(
-        s,
-        "  evaluations to success   mean {}, median {}",
-        opt(r.mean_evaluations),
-        opt(r.median_evaluations)
-    );
-    let _ = writeln!(
-        s,
-        "  evaluations per run      mean {:.1}",
-        r.mean_total_evaluations
-    );
-    let _ = writeln!(s, "  error |f_best - f*|      mean {:.3e}", r.mean_error);
-    emit(&s)
 }

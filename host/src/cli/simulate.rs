@@ -5,12 +5,12 @@
 
 use clap::Args;
 use hemopt_core::excitation::SpeedProfile;
-use serde_json::json;
 
 use super::{args, Ctx};
 use crate::error::{bound, num, HemoptError, SpeedAt};
 use crate::models::{self, base, sample};
 use crate::output::stdout::{emit, emit_json};
+use crate::report::simulation::{self, Simulated};
 use crate::scenario::{Duty, Scenario};
 
 /// `hemopt simulate`.
@@ -102,16 +102,12 @@ pub fn run(ctx: &Ctx, a: &SimulateArgs) -> Result<(), HemoptError> {
     let name = scenario.name();
     let at = scenario.engine_on().then_some(SpeedAt(*scenario.profile()));
     let fail = |e: HemoptError| {
-        e.in_run(
-            format!(
-                "model No. {}, {}, {}",
-                kind.number(),
-                name,
-                space.context(&design.ratios())
-            ),
-            at,
-            crate::study::hint(cfg),
-        )
+        let run = format!(
+            "model No. {}, {name}, {}",
+            kind.number(),
+            space.context(&design.ratios())
+        );
+        e.in_run(run, at, crate::study::hint(cfg))
     };
     let scenario = if kind.feels_road_through_base() {
         base::with_body(cfg, scenario).map_err(fail)?
@@ -120,31 +116,25 @@ pub fn run(ctx: &Ctx, a: &SimulateArgs) -> Result<(), HemoptError> {
     };
     // Rows go to the file as they are computed.
     let on_road = scenario.road().is_some();
-    let header = sample::columns(kind, on_road);
-    sink.header(&header)?;
+    let columns = sample::columns(kind, on_road);
+    sink.header(&columns)?;
     let m = models::stream(cfg, kind, &design, &scenario, |s| {
         sink.push(&sample::row(kind, on_road, s))
     })
     .map_err(fail)?;
-    let rows = sink.finish()?;
-    let unit = kind.signal_unit();
+    let done = Simulated {
+        model: kind.number(),
+        scenario: scenario.name().to_string(),
+        ratios: design.ratios(),
+        out: a.out.display().to_string(),
+        samples: sink.finish()?,
+        columns,
+        signal_wk_rms: m.wk_rms,
+        signal_unit: kind.signal_unit(),
+    };
     if ctx.json {
-        emit_json(&json!({
-            "model": kind.number(),
-            "scenario": scenario.name(),
-            "ratios": design.ratios(),
-            "out": a.out.display().to_string(),
-            "samples": rows,
-            "columns": header,
-            "signal_wk_rms": m.wk_rms,
-            "signal_unit": unit,
-        }))
+        emit_json(&done)
     } else {
-        emit(&format!(
-            "wrote {rows} samples of {} to {} (signal W_k RMS {:.4e} {unit})\n",
-            scenario.name(),
-            a.out.display(),
-            m.wk_rms
-        ))
+        emit(&simulation::text(&done))
     }
 }

@@ -17,6 +17,7 @@
 //! coordinate, the coordinates named in ISO 8855 (x forward, y left, z up;
 //! [`crate::vehicle::frame::iso_name`]) while the models keep the paper's frame.
 
+pub mod analysis;
 pub mod campbell;
 pub mod damped;
 pub mod statics;
@@ -52,13 +53,6 @@ pub struct Mode {
     /// Share of the kinetic energy per coordinate (name, fraction), largest first.
     #[serde(skip)]
     pub participation: Vec<(&'static str, f64)>,
-}
-
-/// The JSON document of `hemopt modes`: `{"modes": [{"frequency_hz", "description"}]}`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct ModesReport {
-    /// The modes, by rising frequency.
-    pub modes: Vec<Mode>,
 }
 
 /// Axial stiffness of a HEM's fluid with the decoupler locked and the inertia track

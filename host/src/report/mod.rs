@@ -9,14 +9,17 @@
 //! - [`dynstiff`]: the dynamic-stiffness sweep (SVG, CSV);
 //! - [`assessment`]: one design against the baseline (`hemopt objective`);
 //! - [`optimization`]: an optimization's outcome (`hemopt optimize`);
+//! - [`dts_bench`]: DTS on a test function (`hemopt dts-bench`);
 //! - [`design`]: a design as text, each variable with its value and bounds;
 //! - [`campbell`]: the Campbell diagram of the damped modes (SVG);
+//! - [`modes`]: the modal analysis (`hemopt modes`) as text and JSON;
 //! - [`fit`]: the mount fitted to measured dynamic stiffness (`[hem]` TOML,
 //!   Markdown, CSV, SVG, JSON);
 //! - [`duty`]: every duty of the mount at once (the Pareto front, the dynamic
 //!   stiffness of its designs, the report) and, in [`duty_models`], the paper's
 //!   question under every duty;
 //! - [`fidelity`]: the multi-fidelity study (JSON, CSV, SVG, Markdown);
+//! - [`simulation`]: what `hemopt simulate` prints;
 //! - [`studies`]: what the study commands and `reproduce` print (a typed
 //!   summary and its text);
 //! - [`csv`]: CSV documents of numbers;
@@ -26,6 +29,7 @@ pub mod assessment;
 pub mod campbell;
 pub mod csv;
 pub mod design;
+pub mod dts_bench;
 pub mod duty;
 pub mod duty_models;
 pub mod dynstiff;
@@ -34,7 +38,9 @@ pub mod fig3;
 pub mod fig4;
 pub mod fit;
 pub mod markdown;
+pub mod modes;
 pub mod optimization;
+pub mod simulation;
 pub mod studies;
 pub mod table1;
 

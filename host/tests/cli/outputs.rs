@@ -8,10 +8,8 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-mod common;
-#[path = "outputs/recovery.rs"]
+use crate::common;
 mod recovery;
-#[path = "outputs/replace.rs"]
 mod replace;
 
 use std::os::unix::fs::PermissionsExt;

@@ -142,8 +142,8 @@ fn modes_serialize_to_the_json_contract() {
         FluidTreatment::RubberOnly,
     )
     .unwrap();
-    let doc = serde_json::to_value(hemopt::modes::ModesReport { modes: m }).unwrap();
-    let first = &doc["modes"][0];
+    let doc = serde_json::to_value(&m).unwrap();
+    let first = &doc[0];
     assert!(first["frequency_hz"].is_f64());
     assert!(first["description"].is_string());
     assert_eq!(first.as_object().unwrap().len(), 2);

@@ -7,8 +7,8 @@ use std::os::unix::fs::{MetadataExt, PermissionsExt};
 use std::path::Path;
 use std::process::{Command, Output, Stdio};
 
+use super::one_line;
 use crate::common::*;
-use crate::one_line;
 
 const SIM: [&str; 8] = [
     "simulate",

@@ -1,21 +1,18 @@
-//! Helpers shared by the command-line tests: run the built binary in a folder,
-//! take a snapshot of a folder, wait with a time limit.
+//! Helpers shared by the command-line tests of the host: run a binary in a
+//! folder, take a snapshot of a folder, wait with a time limit. A test binary of
+//! the host crate gets them, bound to its `hemopt` binary, from
+//! [`cli_helpers!`](crate::cli_helpers).
 
-#![allow(dead_code, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-/// The binary under test.
-pub fn bin() -> &'static str {
-    env!("CARGO_BIN_EXE_hemopt")
-}
-
-/// `hemopt args…` in `dir`, waited for.
-pub fn hemopt(dir: &Path, args: &[&str]) -> Output {
-    Command::new(bin())
+/// `bin args…` in `dir`, waited for.
+pub fn run(bin: &str, dir: &Path, args: &[&str]) -> Output {
+    Command::new(bin)
         .args(args)
         .current_dir(dir)
         .env_remove("RUST_BACKTRACE")
@@ -24,9 +21,9 @@ pub fn hemopt(dir: &Path, args: &[&str]) -> Output {
         .unwrap()
 }
 
-/// `hemopt args…` in `dir`, started.
-pub fn spawn(dir: &Path, args: &[&str]) -> Child {
-    Command::new(bin())
+/// `bin args…` in `dir`, started.
+pub fn start(bin: &str, dir: &Path, args: &[&str]) -> Child {
+    Command::new(bin)
         .args(args)
         .current_dir(dir)
         .env_remove("RUST_BACKTRACE")
@@ -123,4 +120,34 @@ pub fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
     let p = dir.join(name);
     std::fs::write(&p, text).unwrap();
     p
+}
+
+/// Declares, in a test binary of the host crate, a module `common` with the
+/// helpers of [`cli`](crate::cli) and `bin`, `hemopt` and `spawn` bound to the
+/// crate's `hemopt` binary (`CARGO_BIN_EXE_hemopt` is known only there).
+#[macro_export]
+macro_rules! cli_helpers {
+    () => {
+        #[allow(dead_code)]
+        mod common {
+            use std::path::Path;
+            use std::process::{Child, Output};
+            pub use $crate::cli::*;
+
+            /// The binary under test.
+            pub fn bin() -> &'static str {
+                env!("CARGO_BIN_EXE_hemopt")
+            }
+
+            /// `hemopt args…` in `dir`, waited for.
+            pub fn hemopt(dir: &Path, args: &[&str]) -> Output {
+                run(bin(), dir, args)
+            }
+
+            /// `hemopt args…` in `dir`, started.
+            pub fn spawn(dir: &Path, args: &[&str]) -> Child {
+                start(bin(), dir, args)
+            }
+        }
+    };
 }

@@ -8,8 +8,8 @@ use std::path::Path;
 use std::process::{Child, Command, Stdio};
 use std::time::Duration;
 
+use super::one_line;
 use crate::common::*;
-use crate::one_line;
 
 /// The names in `dir` (not recursive) that contain `part`.
 fn named(dir: &Path, part: &str) -> Vec<String> {
