@@ -1,6 +1,7 @@
 //! `hemopt fit`: the mount's parameters fitted to measured dynamic stiffness,
 //! published into one folder as a set with its `manifest.json`: `fit.toml`
-//! for `--config`, `fit.md`, `fit.csv`, `fit.svg`.
+//! for `--config` (model No. 3, dynstiff), `vehicle.toml` (models No. 1 and 2),
+//! `fit.md`, `fit.csv`, `fit.svg`.
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -11,6 +12,7 @@ use super::{args, Ctx};
 use crate::error::HemoptError;
 use crate::fit::{self, data, FitSettings, RIG_PARAMETERS};
 use crate::output::stdout::{emit, emit_json};
+use crate::report;
 use crate::work;
 
 /// `hemopt fit`.
@@ -89,52 +91,26 @@ pub fn run(ctx: &Ctx, a: &FitArgs) -> Result<(), HemoptError> {
     let command = command_line(a, &settings);
     let inputs = sources.iter().map(|s| s.path.as_path());
     let outputs = ctx.outputs.clone().with_inputs(data::OPTION, inputs);
-    let mut stage = outputs.folder("--out", &a.out, &command, &crate::report::fit::names())?;
+    let mut stage = outputs.folder("--out", &a.out, &command, &report::fit::names())?;
     let t0 = std::time::Instant::now();
     let outcome = fit::fit(&base, &measured, &settings)?;
     let seconds = t0.elapsed().as_secs_f64();
-    let run = crate::report::fit::FitRun {
+    let vehicle = fit::vehicle::vehicle_config(&ctx.cfg, &report::fit::fitted_values(&outcome))?;
+    let run = report::fit::FitRun {
         files: &a.data,
         command: &command,
+        vehicle: &vehicle,
     };
-    for (name, bytes) in crate::report::fit::files(&outcome, &base, &run)? {
+    for (name, bytes) in report::fit::files(&outcome, &base, &run)? {
         stage.write(&name, &bytes)?;
     }
     stage.publish()?;
     let out = a.out.display().to_string();
     if ctx.json {
-        return emit_json(&crate::report::fit::json(&outcome, &out, seconds));
+        emit_json(&report::fit::json(&outcome, &out, seconds))
+    } else {
+        emit(&report::fit::text(&outcome, seconds, &out))
     }
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "fitted {} parameters to {} points in {:.0} s: residual RMS {:.3e} (|K| {:.2} %, loss angle {:.3} deg)",
-        outcome.parameters.len(),
-        outcome.points.len(),
-        seconds,
-        outcome.residual_rms,
-        outcome.stiffness_rms_percent,
-        outcome.loss_angle_rms_deg
-    );
-    for p in &outcome.parameters {
-        let err = match (p.std_error, p.relative_std_error) {
-            (Some(se), Some(r)) => format!("± {se:.2e} {} ({:.2e} %)", p.unit, 100.0 * r),
-            _ => "(not determined by the data)".into(),
-        };
-        let _ = writeln!(
-            s,
-            "  {:<8} = {:>11.4e} {:<10} {err}",
-            p.name, p.value, p.unit
-        );
-    }
-    for w in &outcome.warnings {
-        let _ = writeln!(s, "warning: {w}");
-    }
-    let _ = writeln!(
-        s,
-        "wrote fit.toml (give it to --config), fit.md, fit.csv and fit.svg to {out}"
-    );
-    emit(&s)
 }
 
 /// The command line as the manifest and the documents give it.

@@ -11,6 +11,7 @@
 pub mod data;
 pub mod lsq;
 pub mod stats;
+pub mod vehicle;
 
 use hemopt_core::hem::{hem_parameter, HemRaw, HEM_VALUE_NAMES};
 use rand_core::{RngCore, SeedableRng};

@@ -256,6 +256,66 @@ pub trait Visitor {
     ) -> Result<Self::Out, HemoptError>;
 }
 
+/// What works on a vehicle model (No. 1 or 2) as built, without an integrator:
+/// its linearization, say.
+pub trait VehicleVisitor {
+    /// The result.
+    type Out;
+    /// Work on `model`; `scales` are its states' scales for a 1 mm stroke.
+    fn visit<M, const N: usize>(
+        self,
+        model: &M,
+        scales: &[f64; N],
+    ) -> Result<Self::Out, HemoptError>
+    where
+        M: crate::vehicle::VehicleSystem + hemopt_core::ode::System<f64, N>;
+}
+
+/// Build vehicle model `kind` (No. 1 or 2; `field` names the option that chose
+/// it) for `design` under `scenario`, fixed base, and hand it to `v`.
+pub fn vehicle<V: VehicleVisitor>(
+    cfg: &Config,
+    kind: ModelKind,
+    design: &dyn Design<f64>,
+    scenario: &Scenario,
+    field: &str,
+    v: V,
+) -> Result<V::Out, HemoptError> {
+    match kind {
+        ModelKind::Powertrain => {
+            let m = build::powertrain_model(cfg, design, scenario, None)?;
+            v.visit(&m, &m.atol(1e-3, 1.0))
+        }
+        ModelKind::Full => {
+            let m = build::full_model(cfg, design, scenario)?;
+            v.visit(&m, &m.atol(1e-3, 1.0))
+        }
+        ModelKind::Single => Err(HemoptError::Input {
+            field: field.into(),
+            message: "3 has no vehicle: allowed 1 or 2".into(),
+        }),
+    }
+}
+
+/// The linear structure (mass, stiffness, damping, mount geometry) of vehicle
+/// model `kind` (No. 1 or 2) with the rubber scaled by `rubber`.
+pub fn structure(
+    kind: ModelKind,
+    cfg: &crate::vehicle::config::VehicleConfig,
+    rubber: crate::vehicle::structure::RubberScale,
+) -> Result<crate::vehicle::structure::Structure, crate::vehicle::VehicleError> {
+    use crate::vehicle::structure::Structure;
+    match kind {
+        ModelKind::Powertrain => Structure::powertrain(&cfg.powertrain, rubber),
+        ModelKind::Full => Structure::full(cfg, rubber),
+        ModelKind::Single => Err(crate::vehicle::VehicleError::Config {
+            field: "--model".into(),
+            value: 3.0,
+            allowed: "1 or 2 (model No. 3 has one degree of freedom)".into(),
+        }),
+    }
+}
+
 /// Build model `kind` for `design` under `scenario` and hand it, with the
 /// configured integrator, to `v`. On a road, models No. 2 and No. 3 stand on
 /// model No. 1's body: the scenario's record, or one made here when it has none

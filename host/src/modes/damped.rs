@@ -95,21 +95,23 @@ pub fn damped_modes(
     };
     let profile = SpeedProfile::constant(c.run_up.rpm_start)?;
     let scenario = crate::scenario::Scenario::driven(&c, profile, 1.0)?;
-    match kind {
-        ModelKind::Powertrain => {
-            let m = models::build::powertrain_model(&c, design, &scenario, None)?;
-            let scale = m.atol(1e-3, 1.0);
-            modes_of(&m, &scale)
-        }
-        ModelKind::Full => {
-            let m = models::build::full_model(&c, design, &scenario)?;
-            let scale = m.atol(1e-3, 1.0);
-            modes_of(&m, &scale)
-        }
-        ModelKind::Single => Err(HemoptError::Input {
-            field: "--model".into(),
-            message: "3 has no modal analysis: allowed 1 or 2".into(),
-        }),
+    models::vehicle(&c, kind, design, &scenario, "--model", Linearize)
+}
+
+/// The damped modes of a vehicle model, as the registry builds it.
+struct Linearize;
+
+impl models::VehicleVisitor for Linearize {
+    type Out = Vec<DampedMode>;
+    fn visit<M, const N: usize>(
+        self,
+        model: &M,
+        scales: &[f64; N],
+    ) -> Result<Self::Out, HemoptError>
+    where
+        M: VehicleSystem + hemopt_core::ode::System<f64, N>,
+    {
+        modes_of(model, scales)
     }
 }
 

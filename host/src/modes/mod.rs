@@ -75,17 +75,7 @@ fn structure(
     fluid: FluidTreatment,
 ) -> Result<Structure, VehicleError> {
     let (fluids, rubber) = crate::vehicle::dynamics::design(hem, &cfg.powertrain.mounts, ratios)?;
-    let mut st = match kind {
-        ModelKind::Powertrain => Structure::powertrain(&cfg.powertrain, rubber)?,
-        ModelKind::Full => Structure::full(cfg, rubber)?,
-        ModelKind::Single => {
-            return Err(VehicleError::Config {
-                field: "--model".into(),
-                value: 3.0,
-                allowed: "1 or 2 (model No. 3 has one degree of freedom)".into(),
-            })
-        }
-    };
+    let mut st = crate::models::structure(kind, cfg, rubber)?;
     if fluid == FluidTreatment::LockedStatic {
         st.add_axial_stiffness(&fluids.map(|f| locked_fluid_stiffness(&f)));
     }

@@ -19,7 +19,7 @@ use crate::report::FileSet;
 
 /// Every file name a fit writes.
 pub fn names() -> Vec<String> {
-    ["fit.toml", "fit.md", "fit.csv", "fit.svg"]
+    ["fit.toml", "vehicle.toml", "fit.md", "fit.csv", "fit.svg"]
         .iter()
         .map(|s| s.to_string())
         .collect()
@@ -32,6 +32,9 @@ pub struct FitRun<'a> {
     pub files: &'a [String],
     /// The command line that made them.
     pub command: &'a str,
+    /// The configuration with the fitted mount in models No. 1 and 2
+    /// ([`crate::fit::vehicle`]).
+    pub vehicle: &'a crate::config::Config,
 }
 
 /// A value and its standard error as a person reads them: `1.67e3 N/m
@@ -134,6 +137,64 @@ pub fn toml(o: &FitOutcome, base: &HemRaw<f64>, run: &FitRun) -> String {
         s.push_str("# From the configuration the fit started from (not fitted):\n");
         s.push_str(&kept);
     }
+    s
+}
+
+/// The fitted values as `(key, value)`, rounded as `fit.toml` writes them.
+pub fn fitted_values(o: &FitOutcome) -> Vec<(&'static str, f64)> {
+    o.parameters
+        .iter()
+        .map(|p| (p.name, rounded(p.value)))
+        .collect()
+}
+
+/// `vehicle.toml`: the whole configuration the fit started from, with the fitted
+/// mount in models No. 1 and 2 (the rule of [`crate::fit::vehicle`]).
+pub fn vehicle_toml(o: &FitOutcome, run: &FitRun) -> String {
+    format!(
+        "# The configuration with the mount fitted by `{}` ({} points, residual RMS {}),\n\
+         # for models No. 1 and 2: [hem] holds the fitted fluid; a fitted k_r or c_r scales\n\
+         # every direction of every mount's rubber in [[vehicle.powertrain.mounts]] by its\n\
+         # ratio to the built-in [hem] value (docs/fit.md). Give it to --config.\n{}",
+        run.command,
+        o.points.len(),
+        significant(o.residual_rms),
+        run.vehicle.to_toml()
+    )
+}
+
+/// What `hemopt fit` prints: the residual, each parameter with its standard
+/// error, the warnings and the files written into `out`.
+pub fn text(o: &FitOutcome, seconds: f64, out: &str) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "fitted {} parameters to {} points in {:.0} s: residual RMS {:.3e} (|K| {:.2} %, loss angle {:.3} deg)",
+        o.parameters.len(),
+        o.points.len(),
+        seconds,
+        o.residual_rms,
+        o.stiffness_rms_percent,
+        o.loss_angle_rms_deg
+    );
+    for p in &o.parameters {
+        let err = match (p.std_error, p.relative_std_error) {
+            (Some(se), Some(r)) => format!("± {se:.2e} {} ({:.2e} %)", p.unit, 100.0 * r),
+            _ => "(not determined by the data)".into(),
+        };
+        let _ = writeln!(
+            s,
+            "  {:<8} = {:>11.4e} {:<10} {err}",
+            p.name, p.value, p.unit
+        );
+    }
+    for w in &o.warnings {
+        let _ = writeln!(s, "warning: {w}");
+    }
+    let _ = writeln!(
+        s,
+        "wrote fit.toml (for model No. 3 and dynstiff), vehicle.toml (for models No. 1 and 2; give either to --config), fit.md, fit.csv and fit.svg to {out}"
+    );
     s
 }
 
@@ -307,6 +368,7 @@ pub fn svg(o: &FitOutcome) -> Result<Vec<u8>, HemoptError> {
 pub fn files(o: &FitOutcome, base: &HemRaw<f64>, run: &FitRun) -> Result<FileSet, HemoptError> {
     Ok(vec![
         ("fit.toml".into(), toml(o, base, run).into_bytes()),
+        ("vehicle.toml".into(), vehicle_toml(o, run).into_bytes()),
         ("fit.md".into(), markdown(o, run).into_bytes()),
         ("fit.csv".into(), csv(o)?),
         ("fit.svg".into(), svg(o)?),

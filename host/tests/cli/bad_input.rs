@@ -1000,6 +1000,12 @@ fn cases() -> Vec<Case> {
             "given twice",
         ),
         cli(
+            "fit data file given twice under two spellings",
+            &["fit", "--data", "good.csv", "--data", "./good.csv@1"],
+            "--data",
+            "are the same file",
+        ),
+        cli(
             "fit parameter unknown",
             &["fit", "--data", "good.csv", "--params", "k_r,k_x"],
             "--params",

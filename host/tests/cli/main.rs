@@ -15,5 +15,6 @@ mod determinism;
 mod divergence;
 mod extreme_values;
 mod outputs;
+mod readme_example;
 mod reproduce_quick;
 mod reproduce_threads;
