@@ -98,12 +98,15 @@ mod tests {
         let Some(a) = thread_cpu_seconds() else {
             return; // not Linux: nothing to check
         };
+        // Busy work until this thread's clock shows 30 ms, at most 10 s of wall
+        // time (a loaded machine gives the thread only part of the wall time).
         let t = Instant::now();
-        while t.elapsed().as_secs_f64() < 0.05 {
+        let mut b = a;
+        while b - a < 0.03 && t.elapsed().as_secs_f64() < 10.0 {
             std::hint::black_box(t.elapsed());
+            b = thread_cpu_seconds().unwrap();
         }
-        let b = thread_cpu_seconds().unwrap();
-        assert!(b - a > 0.01, "50 ms of busy work showed {} s", b - a);
+        assert!(b - a >= 0.03, "10 s of busy work showed {} s", b - a);
         // A thread that sleeps uses (almost) none.
         std::thread::sleep(std::time::Duration::from_millis(50));
         let c = thread_cpu_seconds().unwrap();
