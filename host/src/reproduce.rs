@@ -280,7 +280,16 @@ fn model_part(
             .map(|(_, _, d)| {
                 let r = stages.run(TRANSFER, &|| study::transferred_value(full, m, &d.ratios));
                 bar.inc();
-                r
+                r.map_err(|e| {
+                    e.in_run(
+                        format!(
+                            "model No. {m}'s design in model No. 1, {}",
+                            space.context(&d.ratios)
+                        ),
+                        run_up_at(cfg),
+                        hint(cfg),
+                    )
+                })
             })
             .collect::<Result<_, _>>()?
     };
@@ -361,6 +370,16 @@ pub fn reproduce(cfg: &Config, opts: &ReproduceOptions) -> Result<Reproduction, 
     // Model No. 1's plan (its baseline), where every model's designs are put.
     let full = Plan::new_through(&cfg, ModelKind::Full, ObjectiveKind::Paper, None, &|e| {
         stages.run(OPTIMIZATIONS, e)
+    })
+    .map_err(|e| {
+        e.in_run(
+            format!(
+                "model No. 1's baseline (baseline design {})",
+                space.context(&original)
+            ),
+            run_up_at(&cfg),
+            hint(&cfg),
+        )
     })?;
     let (parts, study_part) = std::thread::scope(|s| {
         // Model No. 1's thread is started first: its evaluations are the first in

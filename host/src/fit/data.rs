@@ -204,7 +204,11 @@ pub fn read(sources: &[Source]) -> Result<Vec<Measurement>, HemoptError> {
         ));
     }
     for (k, s) in sources.iter().enumerate() {
-        if let Some(t) = sources.iter().take(k).find(|t| same_file(&t.path, &s.path)) {
+        if let Some(t) = sources
+            .iter()
+            .take(k)
+            .find(|t| crate::output::identity::same_file(&t.path, &s.path))
+        {
             let twice = if t.path == s.path {
                 format!("{} is given twice", s.path.display())
             } else {
@@ -222,27 +226,6 @@ pub fn read(sources: &[Source]) -> Result<Vec<Measurement>, HemoptError> {
         out.extend(read_one(file, s)?);
     }
     Ok(out)
-}
-
-/// Whether `a` and `b` name one file: the same path, the same path once links
-/// and `..` are resolved, or (Unix) the same device and inode, as a hard link.
-fn same_file(a: &std::path::Path, b: &std::path::Path) -> bool {
-    if a == b {
-        return true;
-    }
-    if let (Ok(x), Ok(y)) = (std::fs::canonicalize(a), std::fs::canonicalize(b)) {
-        if x == y {
-            return true;
-        }
-    }
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::MetadataExt;
-        if let (Ok(x), Ok(y)) = (std::fs::metadata(a), std::fs::metadata(b)) {
-            return x.dev() == y.dev() && x.ino() == y.ino();
-        }
-    }
-    false
 }
 
 fn read_one(file: usize, source: &Source) -> Result<Vec<Measurement>, HemoptError> {

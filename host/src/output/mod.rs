@@ -6,9 +6,10 @@
 //! - [`stdout`]: standard output and error without panics; a closed pipe ends
 //!   the run quietly with status 141.
 //! - [`input`]: input files read only when regular and of bounded size.
+//! - [`identity`]: whether two paths name one file.
 //! - [`policy`]: what a run may replace (its inputs never; with `--force`,
 //!   files hemopt did not write and write-protected ones); every output is
-//!   opened through it.
+//!   opened through it ([`open`]).
 //! - [`target`]: the checks of a destination, before the work and before
 //!   publishing.
 //! - [`ledger`]: the record, in each folder, of the files hemopt wrote there.
@@ -21,9 +22,11 @@
 //!   ends.
 
 pub mod cleanup;
+pub mod identity;
 pub mod input;
 pub mod ledger;
 pub mod lock;
+pub mod open;
 pub mod policy;
 pub mod recover;
 pub mod sink;

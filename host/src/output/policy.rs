@@ -5,10 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::error::HemoptError;
-use crate::output::sink::RowSink;
-use crate::output::stage::Stage;
-use crate::output::target::identity;
+use crate::output::identity::same_file;
 
 /// The inputs of a run and its `--force`.
 #[derive(Debug, Clone, Default)]
@@ -52,36 +49,9 @@ impl Policy {
     /// The option and path of the input `dest` is the same file as: the same
     /// canonical path, or the same device and inode.
     pub fn input_at(&self, dest: &Path) -> Option<(&str, &Path)> {
-        let canonical = std::fs::canonicalize(dest).ok();
-        let id = identity(dest);
         self.inputs
             .iter()
-            .find(|(_, p)| {
-                (canonical.is_some() && std::fs::canonicalize(p).ok() == canonical)
-                    || (id.is_some() && identity(p) == id)
-            })
+            .find(|(_, p)| same_file(dest, p))
             .map(|(o, p)| (o.as_str(), p.as_path()))
-    }
-
-    /// A stage for the files `paths` (all in one folder), named by `option`.
-    pub fn files(&self, option: &'static str, paths: &[&Path]) -> Result<Stage, HemoptError> {
-        Stage::files(self, option, paths)
-    }
-
-    /// A stage for the folder of results `dir` written by `command`, which
-    /// may hold the files `names`.
-    pub fn folder(
-        &self,
-        option: &'static str,
-        dir: &Path,
-        command: &str,
-        names: &[String],
-    ) -> Result<Stage, HemoptError> {
-        Stage::folder(self, option, dir, command, names)
-    }
-
-    /// A CSV written row by row into `path` (header next).
-    pub fn rows(&self, option: &'static str, path: &Path) -> Result<RowSink, HemoptError> {
-        RowSink::open(self, option, path)
     }
 }

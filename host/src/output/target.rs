@@ -18,7 +18,7 @@
 //! (permissions, a read-only file system), and, unless `--force`, when it is
 //! write-protected (no write permission bit).
 
-use std::os::unix::fs::{MetadataExt, PermissionsExt};
+use std::os::unix::fs::PermissionsExt;
 use std::path::{Path, PathBuf};
 
 use crate::error::HemoptError;
@@ -219,9 +219,4 @@ pub fn ensure_folder(
         }
     }
     Ok(())
-}
-
-/// The device and inode of what `path` names (links followed).
-pub fn identity(path: &Path) -> Option<(u64, u64)> {
-    std::fs::metadata(path).ok().map(|m| (m.dev(), m.ino()))
 }

@@ -24,7 +24,6 @@ use hemopt_core::single::BaseMotion;
 
 use super::algebra::invert;
 use super::config::VehicleConfig;
-use super::dynamics::Dynamics;
 use super::structure::{RubberScale, Structure, FULL_BODY};
 use super::{VehicleError, MOUNTS};
 use crate::road::body::{BodyMotion, BODY_DOF};
@@ -122,25 +121,21 @@ pub(crate) struct BaseLink {
     follow: [[f64; BODY_DOF]; ENGINE_DOF],
 }
 
-impl Dynamics {
-    /// Put the engine's mounts on a base moving as `motion` (model No. 2).
-    pub(crate) fn set_base(&mut self, motion: Arc<BodyMotion>, maps: &BaseMaps) {
-        self.base = Some(BaseLink {
+impl BaseLink {
+    /// The engine's mounts on a base moving as `motion` (model No. 2).
+    pub(crate) fn new(motion: Arc<BodyMotion>, maps: &BaseMaps) -> Self {
+        BaseLink {
             motion,
             follow: maps.follow,
-        });
+        }
     }
 
     /// Add the moving frame's `−T q̈_s` (`rate`: its time derivative `−T q⃛_s`,
-    /// for `∂f/∂t`) to the engine's acceleration rows of `out`.
-    pub(crate) fn add_base(&self, t: f64, rate: bool, out: &mut [f64]) {
-        let Some(base) = &self.base else {
-            return;
-        };
-        let n = self.st.n;
-        let (acc, jerk) = base.motion.acceleration(t);
+    /// for `∂f/∂t`) to the engine's acceleration rows of `out`, which start at `n`.
+    pub(crate) fn add(&self, t: f64, rate: bool, n: usize, out: &mut [f64]) {
+        let (acc, jerk) = self.motion.acceleration(t);
         let a = if rate { jerk } else { acc };
-        for (r, row) in base.follow.iter().enumerate() {
+        for (r, row) in self.follow.iter().enumerate() {
             out[n + r] -= row.iter().zip(&a).map(|(f, x)| f * x).sum::<f64>();
         }
     }

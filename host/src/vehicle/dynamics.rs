@@ -385,3 +385,18 @@ pub(crate) fn design(
     }
     Ok((fluids, super::structure::RubberScale::of(design)))
 }
+
+impl Dynamics {
+    /// Put the engine's mounts on a moving base (model No. 2).
+    pub(crate) fn set_base(&mut self, link: super::base::BaseLink) {
+        self.base = Some(link);
+    }
+
+    /// Add the moving base's term (`rate`: its time derivative, for `∂f/∂t`) to
+    /// the engine's acceleration rows of `out`; nothing on a fixed base.
+    pub(crate) fn add_base(&self, t: f64, rate: bool, out: &mut [f64]) {
+        if let Some(base) = &self.base {
+            base.add(t, rate, self.st.n, out);
+        }
+    }
+}

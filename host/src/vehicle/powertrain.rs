@@ -58,7 +58,8 @@ impl VehicleModel<POWERTRAIN_STATES> {
     /// The same model on a base moving as model No. 1's body does in `motion`
     /// (`base.rs`): the state is then relative to the frame of the base.
     pub fn on_base(mut self, motion: Arc<BodyMotion>, maps: &BaseMaps) -> Self {
-        self.dynamics.set_base(motion, maps);
+        self.dynamics
+            .set_base(super::base::BaseLink::new(motion, maps));
         self
     }
 
