@@ -2,11 +2,9 @@
 //! frequency, as a table and as an SVG with its CSV beside it (published
 //! together).
 
-use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use clap::Args;
-use serde_json::json;
 
 use super::{args, Ctx};
 use crate::error::{bound, num, HemoptError};
@@ -39,21 +37,10 @@ pub struct DynstiffArgs {
 
 /// Run `hemopt dynstiff`.
 pub fn run(ctx: &Ctx, a: &DynstiffArgs) -> Result<(), HemoptError> {
-    use crate::dynstiff::{MAX_AMPLITUDE_MM, MAX_FREQUENCY_HZ, MIN_FREQUENCY_HZ};
+    use crate::dynstiff::MAX_AMPLITUDE_MM;
     crate::plot::check_svg_path("--out", &a.out)?;
     let amp_mm = args::open_closed("--amplitude-mm", a.amplitude_mm, 0.0, MAX_AMPLITUDE_MM)?;
-    let fmin = args::closed("--fmin", a.fmin, MIN_FREQUENCY_HZ, 1000.0)?;
-    let fmax = args::open_closed("--fmax", a.fmax, fmin, MAX_FREQUENCY_HZ).map_err(|_| {
-        args::input(
-            "--fmax",
-            format!(
-                "{} must exceed --fmin {} and be at most {}",
-                num(a.fmax),
-                num(fmin),
-                num(MAX_FREQUENCY_HZ)
-            ),
-        )
-    })?;
+    let (fmin, fmax) = frequency_range(a)?;
     let points = args::count_in("--points", a.points, 1, 2000)?;
     let hem = ctx.cfg.hem.params()?;
     let csv_path = a.out.with_extension("csv");
@@ -84,31 +71,28 @@ pub fn run(ctx: &Ctx, a: &DynstiffArgs) -> Result<(), HemoptError> {
     stage.write(&svg_name, &crate::report::dynstiff::svg(amp_mm, &pts)?)?;
     stage.write(&csv_name, &crate::report::dynstiff::csv(amp_mm, &pts)?)?;
     stage.publish()?;
+    let files = (a.out.as_path(), csv_path.as_path());
     if ctx.json {
-        emit_json(&json!({
-            "amplitude_mm": amp_mm,
-            "points": pts,
-            "svg": a.out.display().to_string(),
-            "csv": csv_path.display().to_string(),
-        }))
+        emit_json(&crate::report::dynstiff::json(amp_mm, &pts, files))
     } else {
-        let mut s = String::new();
-        let _ = writeln!(s, "{}", crate::report::dynstiff::title(amp_mm));
-        let _ = writeln!(
-            s,
-            "{:>10} {:>14} {:>10}",
-            "f (Hz)", "|K| (kN/m)", "loss (deg)"
-        );
-        for p in &pts {
-            let _ = writeln!(
-                s,
-                "{:>10.2} {:>14.1} {:>10.2}",
-                p.frequency_hz,
-                p.stiffness_n_per_m / 1e3,
-                p.loss_angle_deg
-            );
-        }
-        let _ = writeln!(s, "wrote {} and {}", a.out.display(), csv_path.display());
-        emit(&s)
+        emit(&crate::report::dynstiff::text(amp_mm, &pts, files))
     }
+}
+
+/// `--fmin` and `--fmax`, checked (Hz).
+fn frequency_range(a: &DynstiffArgs) -> Result<(f64, f64), HemoptError> {
+    use crate::dynstiff::{MAX_FREQUENCY_HZ, MIN_FREQUENCY_HZ};
+    let fmin = args::closed("--fmin", a.fmin, MIN_FREQUENCY_HZ, 1000.0)?;
+    let fmax = args::open_closed("--fmax", a.fmax, fmin, MAX_FREQUENCY_HZ).map_err(|_| {
+        args::input(
+            "--fmax",
+            format!(
+                "{} must exceed --fmin {} and be at most {}",
+                num(a.fmax),
+                num(fmin),
+                num(MAX_FREQUENCY_HZ)
+            ),
+        )
+    })?;
+    Ok((fmin, fmax))
 }

@@ -62,17 +62,7 @@ pub fn run(ctx: &Ctx, a: &FitArgs) -> Result<(), HemoptError> {
         .map(|t| data::Source::parse(t))
         .collect::<Result<Vec<_>, _>>()?;
     let measured = data::read(&sources)?;
-    if 2 * measured.len() <= names.len() {
-        return Err(args::input(
-            data::OPTION,
-            format!(
-                "{} measured points give {} residuals for {} parameters: give more points than half the parameters, or fewer --params",
-                measured.len(),
-                2 * measured.len(),
-                names.len()
-            ),
-        ));
-    }
+    enough_points(measured.len(), names.len())?;
     // The mount of the configuration is the first start: it must be valid.
     ctx.cfg.hem.params()?;
     let base = ctx.cfg.hem.raw();
@@ -111,6 +101,20 @@ pub fn run(ctx: &Ctx, a: &FitArgs) -> Result<(), HemoptError> {
     } else {
         emit(&report::fit::text(&outcome, seconds, &out))
     }
+}
+
+/// More residuals than parameters: two per measured point.
+fn enough_points(points: usize, parameters: usize) -> Result<(), HemoptError> {
+    if 2 * points > parameters {
+        return Ok(());
+    }
+    Err(args::input(
+        data::OPTION,
+        format!(
+            "{points} measured points give {} residuals for {parameters} parameters: give more points than half the parameters, or fewer --params",
+            2 * points
+        ),
+    ))
 }
 
 /// The command line as the manifest and the documents give it.

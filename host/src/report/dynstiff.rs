@@ -71,3 +71,46 @@ pub fn svg(amplitude_mm: f64, points: &[DynStiffPoint]) -> Result<Vec<u8>, Hemop
     ];
     Ok(render_svg(&panels)?.into_bytes())
 }
+
+/// The JSON document of `hemopt dynstiff --json`: the amplitude (mm), the points
+/// and the two files written, `(svg, csv)`.
+pub fn json(
+    amplitude_mm: f64,
+    points: &[DynStiffPoint],
+    files: (&std::path::Path, &std::path::Path),
+) -> serde_json::Value {
+    serde_json::json!({
+        "amplitude_mm": amplitude_mm,
+        "points": points,
+        "svg": files.0.display().to_string(),
+        "csv": files.1.display().to_string(),
+    })
+}
+
+/// What `hemopt dynstiff` prints: the title, a row per frequency (Hz, kN/m,
+/// degrees) and the two files written, `(svg, csv)`.
+pub fn text(
+    amplitude_mm: f64,
+    points: &[DynStiffPoint],
+    files: (&std::path::Path, &std::path::Path),
+) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    let _ = writeln!(s, "{}", title(amplitude_mm));
+    let _ = writeln!(
+        s,
+        "{:>10} {:>14} {:>10}",
+        "f (Hz)", "|K| (kN/m)", "loss (deg)"
+    );
+    for p in points {
+        let _ = writeln!(
+            s,
+            "{:>10.2} {:>14.1} {:>10.2}",
+            p.frequency_hz,
+            p.stiffness_n_per_m / 1e3,
+            p.loss_angle_deg
+        );
+    }
+    let _ = writeln!(s, "wrote {} and {}", files.0.display(), files.1.display());
+    s
+}
