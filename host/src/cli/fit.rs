@@ -71,20 +71,27 @@ pub fn run(ctx: &Ctx, a: &FitArgs) -> Result<(), HemoptError> {
     settings.starts = starts;
     settings.seed = a.seed;
     settings.progress = ctx.progress();
-    ctx.admit(&work::fit(
+    let estimate = work::fit(
         measured.len(),
         settings.names.len(),
         starts,
         settings.max_iterations,
         &settings.dynstiff,
-    ))?;
+    );
+    ctx.admit(&estimate)?;
     let command = command_line(a, &settings);
     let inputs = sources.iter().map(|s| s.path.as_path());
     let outputs = ctx.outputs.clone().with_inputs(data::OPTION, inputs);
     let mut stage = outputs.folder("--out", &a.out, &command, &report::fit::names())?;
-    let t0 = std::time::Instant::now();
+    let clock = (
+        std::time::Instant::now(),
+        crate::cpu_time::CpuClock::start(),
+    );
     let outcome = fit::fit(&base, &measured, &settings)?;
-    let seconds = t0.elapsed().as_secs_f64();
+    let time = report::fit::FitTime {
+        seconds: clock.0.elapsed().as_secs_f64(),
+        work: super::figures(&estimate, &clock.1),
+    };
     let vehicle = fit::vehicle::vehicle_config(&ctx.cfg, &report::fit::fitted_values(&outcome))?;
     let run = report::fit::FitRun {
         files: &a.data,
@@ -94,12 +101,13 @@ pub fn run(ctx: &Ctx, a: &FitArgs) -> Result<(), HemoptError> {
     for (name, bytes) in report::fit::files(&outcome, &base, &run)? {
         stage.write(&name, &bytes)?;
     }
+    stage.record_work(time.work);
     stage.publish()?;
     let out = a.out.display().to_string();
     if ctx.json {
-        emit_json(&report::fit::json(&outcome, &out, seconds))
+        emit_json(&report::fit::json(&outcome, &out, &time))
     } else {
-        emit(&report::fit::text(&outcome, seconds, &out))
+        emit(&report::fit::text(&outcome, &time, &out))
     }
 }
 

@@ -132,6 +132,17 @@ impl Ctx {
     }
 }
 
+/// The estimate `w` beside the CPU time `clock` has counted.
+pub(crate) fn figures(
+    w: &crate::work::Work,
+    clock: &crate::cpu_time::CpuClock,
+) -> crate::cpu_time::WorkFigures {
+    crate::cpu_time::WorkFigures {
+        estimated_cpu_s: w.cpu_seconds,
+        cpu_s: clock.seconds(),
+    }
+}
+
 /// Publish a study's folder: `files` into `stage` with the run's `work` in its
 /// manifest, then `summary` on standard output (as JSON under `--json`, else
 /// its `text`).

@@ -12,7 +12,7 @@ use super::{args, Ctx};
 use crate::cpu_time::CpuClock;
 use crate::error::HemoptError;
 use crate::report::studies::{DutySummary, FidelitySummary, ParamsSummary};
-use crate::work::{self, WorkFigures};
+use crate::work;
 
 /// `hemopt study`.
 #[derive(Debug, Args)]
@@ -147,17 +147,9 @@ fn fidelity(
         )
     })?;
     let files = crate::report::fidelity::files(&study, &command)?;
-    let work = figures(&w, &clock);
+    let work = super::figures(&w, &clock);
     let summary = FidelitySummary::of(&study, out, work);
     super::publish(ctx, stage, files, work, &summary, FidelitySummary::text)
-}
-
-/// The estimate `w` beside the CPU time `clock` has counted.
-fn figures(w: &work::Work, clock: &CpuClock) -> WorkFigures {
-    WorkFigures {
-        estimated_cpu_s: w.cpu_seconds,
-        cpu_s: clock.seconds(),
-    }
 }
 
 fn params(ctx: &Ctx, out: &std::path::Path, quick: bool) -> Result<(), HemoptError> {
@@ -183,7 +175,7 @@ fn params(ctx: &Ctx, out: &std::path::Path, quick: bool) -> Result<(), HemoptErr
         )
     })?;
     let files = crate::report::fig3::files(&outcome.curves, &outcome.ranking)?;
-    let work = figures(&w, &clock);
+    let work = super::figures(&w, &clock);
     let summary = ParamsSummary::of(&outcome, out, work);
     super::publish(ctx, stage, files, work, &summary, ParamsSummary::text)
 }
@@ -239,7 +231,7 @@ fn duty(
     let curves = stiffness_curves(&cfg, &study, &[0.1, 1.0], &freqs)?;
     let space = cfg.design_space()?;
     let files = crate::report::duty::files(&cfg, &space, &study, &curves, &command)?;
-    let work = figures(&w, &clock);
+    let work = super::figures(&w, &clock);
     let summary = DutySummary::of(&study, out, work);
     super::publish(ctx, stage, files, work, &summary, DutySummary::text)
 }

@@ -163,16 +163,26 @@ pub fn vehicle_toml(o: &FitOutcome, run: &FitRun) -> String {
     )
 }
 
+/// How long a fit took: wall time and its work (estimated and measured CPU).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FitTime {
+    /// Wall time of the fit (s).
+    pub seconds: f64,
+    /// The estimate it was admitted with and the process's CPU time (s).
+    pub work: crate::cpu_time::WorkFigures,
+}
+
 /// What `hemopt fit` prints: the residual, each parameter with its standard
 /// error, the warnings and the files written into `out`.
-pub fn text(o: &FitOutcome, seconds: f64, out: &str) -> String {
+pub fn text(o: &FitOutcome, time: &FitTime, out: &str) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "fitted {} parameters to {} points in {:.0} s: residual RMS {:.3e} (|K| {:.2} %, loss angle {:.3} deg)",
+        "fitted {} parameters to {} points in {:.0} s ({:.0} CPU-s): residual RMS {:.3e} (|K| {:.2} %, loss angle {:.3} deg)",
         o.parameters.len(),
         o.points.len(),
-        seconds,
+        time.seconds,
+        time.work.cpu_s,
         o.residual_rms,
         o.stiffness_rms_percent,
         o.loss_angle_rms_deg
@@ -377,7 +387,7 @@ pub fn files(o: &FitOutcome, base: &HemRaw<f64>, run: &FitRun) -> Result<FileSet
 
 /// The JSON document of `hemopt fit --json` (names as in the configuration,
 /// SI units; `null` for a standard error the data do not give).
-pub fn json(o: &FitOutcome, out: &str, seconds: f64) -> Value {
+pub fn json(o: &FitOutcome, out: &str, time: &FitTime) -> Value {
     let parameters: Vec<Value> = o
         .parameters
         .iter()
@@ -419,7 +429,8 @@ pub fn json(o: &FitOutcome, out: &str, seconds: f64) -> Value {
         "best_start": o.best_start + 1,
         "starts_at_best": o.starts_at_best,
         "evaluations": o.evaluations,
-        "seconds": seconds,
+        "seconds": time.seconds,
+        "work": time.work,
         "out": out,
     })
 }

@@ -2,7 +2,7 @@
 //! user runs it: every `sh` block of that section in one folder, in order, with
 //! the built `hemopt` first on the `PATH`; the plain block right after an `sh`
 //! block is what its commands print, and each of its lines other than `…` must
-//! be a line of that output, in the same order. The run time of a fit (`in 7 s`)
+//! be a line of that output, in the same order. The run time of a fit (`in 7 s (9 CPU-s)`)
 //! is the one figure not compared. A number in the README that the commands no
 //! longer print fails this test; with `HEMOPT_UPDATE_DOCS=1` the test also writes
 //! into the README, in place of each such line, the printed line of the same
@@ -94,7 +94,7 @@ fn skeleton(line: &str) -> String {
 /// A line with the run time of a fit made comparable.
 fn comparable(line: &str) -> String {
     let line = line.trim_end();
-    match (line.find(" points in "), line.find(" s: residual")) {
+    match (line.find(" points in "), line.find(": residual")) {
         (Some(a), Some(b)) if a < b => format!("{} points in _{}", &line[..a], &line[b..]),
         _ => line.to_string(),
     }
@@ -211,7 +211,7 @@ fn the_comparison_finds_a_changed_digit_and_skips_the_elision() {
         [(2, "c 3".to_string(), None)]
     );
     assert_eq!(
-        comparable("fitted 4 parameters to 30 points in 7 s: residual RMS 1e-5"),
-        comparable("fitted 4 parameters to 30 points in 12 s: residual RMS 1e-5")
+        comparable("fitted 4 parameters to 30 points in 7 s (9 CPU-s): residual RMS 1e-5"),
+        comparable("fitted 4 parameters to 30 points in 12 s (20 CPU-s): residual RMS 1e-5")
     );
 }
