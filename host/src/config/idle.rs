@@ -1,5 +1,5 @@
 //! The `[idle]` table: the engine at a constant speed for the idle duties
-//! (`models::duty`), validated; the error names the key.
+//! (`crate::scenario`), validated; the error names the key.
 
 use hemopt_core::ParamError;
 use serde::{Deserialize, Serialize};

@@ -5,7 +5,7 @@
 //! Each simplified model is optimized on two problems, each in its own terms
 //! (its own run-up objective, its idle measure — the `W_k`-weighted RMS of the
 //! force it transmits at idle — and its road shake on the base that model
-//! No. 1's body gives it on the road, `models::reduced`), all as ratios to its own
+//! No. 1's body gives it on the road, `models::base`), all as ratios to its own
 //! baseline:
 //!
 //! - **paper**: the run-up alone (ε = ∞, with the static travel);
