@@ -338,7 +338,7 @@ fn fig4_curve(
 /// results do not depend on the interleaving. The first stage to fail ends the
 /// run: the others start no more evaluations, and its error is the one told.
 pub fn reproduce(cfg: &Config, opts: &ReproduceOptions) -> Result<Reproduction, HemoptError> {
-    let cfg = if opts.quick { cfg.quick() } else { cfg.clone() };
+    let cfg = cfg.quick_if(opts.quick)?;
     // The optimizations search the whole design box: refuse one they cannot
     // before any work.
     let space = cfg.design_space()?;

@@ -36,7 +36,7 @@ pub fn run(ctx: &Ctx, a: &ReproduceArgs) -> Result<(), HemoptError> {
         seed: a.seed.unwrap_or(cfg.reproduce.seed),
         progress: ctx.progress(),
     };
-    let effective = if a.quick { cfg.quick() } else { cfg.clone() };
+    let effective = cfg.quick_if(a.quick)?;
     let w = work::reproduce(&effective)?;
     ctx.admit(&w)?;
     let command = format!(

@@ -112,11 +112,7 @@ fn fidelity(
 ) -> Result<(), HemoptError> {
     use crate::study::fidelity::compare::{fidelity_study, FidelityStudySettings};
     let objective = crate::study::ObjectiveKind::parse("--objective", objective)?;
-    let cfg = if quick {
-        ctx.cfg.quick()
-    } else {
-        ctx.cfg.clone()
-    };
+    let cfg = ctx.cfg.quick_if(quick)?;
     let default = if quick { 2 } else { 10 };
     let seeds = args::count_in("--seeds", seeds.unwrap_or(default), 1, 1000)?;
     let w = work::fidelity_study(&cfg, seeds, objective)?;
@@ -153,11 +149,7 @@ fn fidelity(
 }
 
 fn params(ctx: &Ctx, out: &std::path::Path, quick: bool) -> Result<(), HemoptError> {
-    let cfg = if quick {
-        ctx.cfg.quick()
-    } else {
-        ctx.cfg.clone()
-    };
+    let cfg = ctx.cfg.quick_if(quick)?;
     let w = work::parameter_study(&cfg)?;
     ctx.admit(&w)?;
     let clock = CpuClock::start();
@@ -189,9 +181,9 @@ fn duty(
 ) -> Result<(), HemoptError> {
     use crate::study::duty::{duty_study, quick_config, stiffness_curves, DutySettings};
     let cfg = if quick {
-        quick_config(&ctx.cfg)
+        quick_config(&ctx.cfg)?
     } else {
-        ctx.cfg.clone()
+        ctx.cfg.quick_if(false)?
     };
     let seed = seed.unwrap_or(cfg.reproduce.seed);
     let mut settings = if quick {

@@ -462,15 +462,28 @@ impl Config {
         Ok(())
     }
 
-    /// The configuration `--quick` runs with: shorter run-up, smaller budgets.
-    pub fn quick(&self) -> Config {
+    /// The configuration `--quick` runs with: shorter run-up, smaller budgets;
+    /// validated.
+    pub fn quick(&self) -> Result<Config, HemoptError> {
         let mut c = self.clone();
         c.run_up.t_ramp_s = self.reproduce.quick_t_ramp_s;
         c.run_up.t_settle_s = self.reproduce.quick_t_settle_s;
         c.reproduce.budget = self.reproduce.quick_budget;
         c.reproduce.study_points = self.reproduce.quick_study_points;
         c.reproduce.steady_t_max_s = self.reproduce.quick_steady_t_max_s;
-        c
+        c.validate()?;
+        Ok(c)
+    }
+
+    /// The configuration a run with `--quick` (`quick`) or without it takes,
+    /// validated.
+    pub fn quick_if(&self, quick: bool) -> Result<Config, HemoptError> {
+        if quick {
+            self.quick()
+        } else {
+            self.validate()?;
+            Ok(self.clone())
+        }
     }
 
     /// The design variables, validated.

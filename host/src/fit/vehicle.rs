@@ -35,15 +35,7 @@ pub fn vehicle_config(cfg: &Config, fitted: &[(&str, f64)]) -> Result<Config, He
     let builtin = HemConfig::default();
     for &(key, value) in fitted {
         if VEHICLE_RUBBER_KEYS.contains(&key) {
-            let f = factor(key, value);
-            for m in out.vehicle.powertrain.mounts.iter_mut() {
-                let row = if key == "k_r" {
-                    &mut m.stiffness_n_per_m
-                } else {
-                    &mut m.damping_n_s_per_m
-                };
-                row.iter_mut().for_each(|v| *v *= f);
-            }
+            out.vehicle.scale_rubber(key, factor(key, value));
         } else if let Some(slot) = out.hem.get_mut(key) {
             *slot = value;
         }

@@ -62,7 +62,7 @@ pub fn reproduction_file_names() -> Vec<String> {
 
 /// The documents of a reproduction: Fig. 3, Table I, Fig. 4 and `report.md`.
 pub fn reproduction_files(cfg: &Config, r: &Reproduction) -> Result<FileSet, HemoptError> {
-    let cfg = if r.quick { cfg.quick() } else { cfg.clone() };
+    let cfg = cfg.quick_if(r.quick)?;
     let mut out = fig3::files(&r.curves, &r.ranking)?;
     out.extend(table1::files(&r.table1)?);
     out.extend(fig4::files(&r.fig4)?);

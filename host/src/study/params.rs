@@ -44,13 +44,7 @@ pub fn scaled_parameter(cfg: &Config, name: &str, factor: f64) -> Result<Config,
     *slot *= factor;
     // In models No. 1 and 2 each mount carries its own rubber (per direction);
     // K_r and C_r scale it there too, as the K_r design ratio does.
-    for m in c.vehicle.powertrain.mounts.iter_mut() {
-        match key.unwrap_or_default() {
-            "k_r" => m.stiffness_n_per_m.iter_mut().for_each(|k| *k *= factor),
-            "c_r" => m.damping_n_s_per_m.iter_mut().for_each(|k| *k *= factor),
-            _ => {}
-        }
-    }
+    c.vehicle.scale_rubber(key.unwrap_or_default(), factor);
     c.validate()?;
     Ok(c)
 }

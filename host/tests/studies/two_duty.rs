@@ -16,7 +16,7 @@ use hemopt::study::ObjectiveKind;
 
 #[test]
 fn the_baseline_is_each_model_s_own_reference() {
-    let cfg = quick_config(&hemopt::config::Config::default());
+    let cfg = quick_config(&hemopt::config::Config::default()).unwrap();
     let space = cfg.design_space().unwrap();
     for kind in [ModelKind::Full, ModelKind::Powertrain, ModelKind::Single] {
         let plan = Plan::new(&cfg, kind, ObjectiveKind::TwoDuty).unwrap();
@@ -30,7 +30,7 @@ fn the_baseline_is_each_model_s_own_reference() {
 
 #[test]
 fn the_run_up_corner_fails_the_low_speed_duties_in_model_one() {
-    let cfg = quick_config(&hemopt::config::Config::default());
+    let cfg = quick_config(&hemopt::config::Config::default()).unwrap();
     let space = cfg.design_space().unwrap();
     let corner = space.point("design", &[0.5, 2.0, 0.5, 2.0, 2.0]).unwrap();
     let two = Plan::new(&cfg, ModelKind::Full, ObjectiveKind::TwoDuty)

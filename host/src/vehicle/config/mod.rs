@@ -195,6 +195,24 @@ impl MountConfig {
 /// shared `[hem]` values nor a mount's own `hem` may set them there.
 pub const VEHICLE_RUBBER_KEYS: [&str; 2] = ["k_r", "c_r"];
 
+impl VehicleConfig {
+    /// The rule that `[hem]`'s rubber means each mount's own in models No. 1
+    /// and 2, written once: a factor on `k_r` scales every direction of every
+    /// mount's rubber stiffness, on `c_r` every direction of their damping (the
+    /// design ratios K_r and C_r do the same at build time, `RubberScale`);
+    /// other keys change nothing here.
+    pub fn scale_rubber(&mut self, key: &str, factor: f64) {
+        for m in self.powertrain.mounts.iter_mut() {
+            let row = match key {
+                "k_r" => &mut m.stiffness_n_per_m,
+                "c_r" => &mut m.damping_n_s_per_m,
+                _ => return,
+            };
+            row.iter_mut().for_each(|v| *v *= factor);
+        }
+    }
+}
+
 /// What a ratio on a rubber key scales in models No. 1 and 2 (none for the
 /// other keys).
 pub fn rubber_meaning(key: &str) -> Option<&'static str> {
