@@ -37,10 +37,25 @@ cargo test -p hemopt-core --features micromath --lib real::
 echo "== the FMU under FMPy: hemopt fmu writes it, fmu/tests (pytest) run it"
 scripts/setup-python.sh
 # The hemopt that the tests above built, and the FMU's library in the same
-# (test) profile; the FMU goes into a folder of its own.
-cargo build --profile test -p hemopt -p hemopt-fmu
+# (test) profile; the FMU goes into a folder of its own. The Python package's
+# crate is built with them, so that hemopt is compiled once with the features
+# all three need (the package's build below then reuses it); as an extension
+# module, it does not link libpython.
+PYO3_BUILD_EXTENSION_MODULE=1 PYO3_PYTHON="$PWD/target/python-venv/bin/python" \
+  cargo build --profile test -p hemopt -p hemopt-fmu -p hemopt-python
 rm -rf target/fmu-test
 target/debug/hemopt fmu --out target/fmu-test/mount.fmu --library target/debug/libhemopt_fmu.so
 PYTHONDONTWRITEBYTECODE=1 HEMOPT=target/debug/hemopt HEMOPT_FMU_LIBRARY=target/debug/libhemopt_fmu.so \
   HEMOPT_FMU=target/fmu-test/mount.fmu \
   target/python-venv/bin/python -m pytest -q -p no:cacheprovider fmu/tests
+echo "== the Python package: pip install ./python (maturin), python/tests (pytest)"
+# Built in the test profile's settings from what the line above built: cargo
+# rustc's --profile test would make a test harness of the module, so maturin
+# builds the dev profile at the test profile's opt-level (the test profile is
+# the dev profile at opt-level 2, Cargo.toml; the two then share every
+# artifact). --no-build-isolation: maturin from the pinned list.
+PATH="$PWD/target/python-venv/bin:$PATH" CARGO_PROFILE_DEV_OPT_LEVEL=2 MATURIN_PEP517_ARGS="--profile dev" \
+  target/python-venv/bin/python -m pip install --quiet --disable-pip-version-check --no-input \
+  --no-build-isolation --no-deps --force-reinstall ./python
+PYTHONDONTWRITEBYTECODE=1 HEMOPT=target/debug/hemopt \
+  target/python-venv/bin/python -m pytest -q -p no:cacheprovider python/tests

@@ -229,9 +229,49 @@ pub fn read(sources: &[Source]) -> Result<Vec<Measurement>, HemoptError> {
 }
 
 fn read_one(file: usize, source: &Source) -> Result<Vec<Measurement>, HemoptError> {
-    let path = &source.path;
-    let shown = path.display().to_string();
-    let text = read_text(path)?;
+    let text = read_text(&source.path)?;
+    parse(
+        file,
+        &source.path.display().to_string(),
+        &text,
+        source.amplitude_mm,
+    )
+}
+
+/// The points of CSV `text` laid out as a data file (a header naming the
+/// columns with their units, then rows), read and checked as [`read`] reads a
+/// file; `shown` names it in messages, `amplitude_mm` is the amplitude of
+/// every row of a table without an amplitude column (mm, in `(0, 10]`). What
+/// a caller holding the table in memory (the Python package) reads it with.
+pub fn from_text(
+    shown: &str,
+    text: &str,
+    amplitude_mm: Option<f64>,
+) -> Result<Vec<Measurement>, HemoptError> {
+    if let Some(a) = amplitude_mm {
+        if !(a.is_finite() && a > 0.0 && a <= MAX_AMPLITUDE_MM) {
+            return Err(input(format!(
+                "{shown}: the amplitude is {} mm: allowed (0, {}]",
+                num(a),
+                num(MAX_AMPLITUDE_MM)
+            )));
+        }
+    }
+    if text.trim().is_empty() {
+        return Err(input(format!(
+            "{shown} is empty: give a header and rows of data"
+        )));
+    }
+    parse(0, shown, text, amplitude_mm)
+}
+
+fn parse(
+    file: usize,
+    shown: &str,
+    text: &str,
+    amplitude_mm: Option<f64>,
+) -> Result<Vec<Measurement>, HemoptError> {
+    let shown = shown.to_string();
     let mut reader = csv::ReaderBuilder::new()
         .has_headers(true)
         .trim(csv::Trim::All)
@@ -254,7 +294,7 @@ fn read_one(file: usize, source: &Source) -> Result<Vec<Measurement>, HemoptErro
     let freq = column(Quantity::Frequency)?;
     let stiff = column(Quantity::Stiffness)?;
     let loss = column(Quantity::LossAngle)?;
-    let amp = match (locate(&shown, &headers, Quantity::Amplitude)?, source.amplitude_mm) {
+    let amp = match (locate(&shown, &headers, Quantity::Amplitude)?, amplitude_mm) {
         (Some(c), None) => Some(c),
         (None, Some(_)) => None,
         (Some(c), Some(_)) => {
@@ -309,7 +349,7 @@ fn read_one(file: usize, source: &Source) -> Result<Vec<Measurement>, HemoptErro
         let loss_angle_deg = within(loss, cell(loss)?, -180.0, 180.0, false)?;
         let amplitude_mm = match amp {
             Some(c) => within(c, cell(c)?, 0.0, MAX_AMPLITUDE_MM, true)?,
-            None => source.amplitude_mm.unwrap_or(f64::NAN),
+            None => amplitude_mm.unwrap_or(f64::NAN),
         };
         out.push(Measurement {
             file,
