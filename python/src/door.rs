@@ -16,7 +16,7 @@ use std::sync::Arc;
 
 use hemopt::cli::args::{closed, count_in, open_closed};
 pub use hemopt::config::Config;
-use hemopt::error::{bound, design_context, num, HemoptError, SpeedAt};
+use hemopt::error::{bound, num, HemoptError, SpeedAt};
 use hemopt::models::{self, sample, ModelKind};
 use hemopt::scenario::{Duty, Scenario};
 use hemopt_core::excitation::SpeedProfile;
@@ -629,7 +629,7 @@ pub fn simulate(
                 "model No. {}, {}, {}",
                 kind.number(),
                 scenario.name(),
-                design_context(&space, &design.ratios())
+                space.context(&design.ratios())
             ),
             at,
             hemopt::study::hint(cfg),
@@ -658,6 +658,9 @@ pub fn simulate(
 }
 
 // ---------------------------------------------------------------- modes
+
+/// The frame the modes' coordinates are named in, as `hemopt modes` says it.
+const MODES_FRAME: &str = "ISO 8855: x forward, y left, z up";
 
 /// The document `hemopt modes --json` prints for model `n` (1 or 2) and
 /// design `ratios` (default: the baseline): the undamped modes (rubber only,
@@ -708,6 +711,7 @@ pub fn modes(
         .collect();
     Ok(serde_json::json!({
         "model": n,
+        "frame": MODES_FRAME,
         "fluid": fluid_name,
         "modes": list,
         "damped": damped,
