@@ -43,21 +43,41 @@ class Config:
     unit), ``cfg["k_r"] = 6.2e5`` sets it, validated as ``[hem]`` is. Pickles
     as its TOML text."""
 
-    def __init__(self) -> None: ...
+    def __init__(self) -> None:
+        """The built-in configuration (as ``Config.default()``)."""
     @staticmethod
-    def default() -> Config: ...
+    def default() -> Config:
+        """The built-in configuration: the paper's mount, vehicles and duties."""
     @staticmethod
-    def from_toml(text: str) -> Config: ...
+    def from_toml(text: str) -> Config:
+        """The built-in configuration with what the TOML ``text`` sets,
+        validated as ``hemopt --config`` validates a file (``InputError``
+        naming the key and its allowed range otherwise)."""
     @staticmethod
-    def from_file(path: str | os.PathLike[str]) -> Config: ...
-    def to_toml(self) -> str: ...
-    def __getitem__(self, key: str) -> float: ...
-    def __setitem__(self, key: str, value: float) -> None: ...
-    def __contains__(self, key: str) -> bool: ...
-    def keys(self) -> list[str]: ...
-    def hem(self) -> dict[str, float]: ...
-    def with_hem(self, **values: float) -> Config: ...
-    def design_variables(self) -> list[Variable]: ...
+    def from_file(path: str | os.PathLike[str]) -> Config:
+        """``from_toml`` of the file at ``path``; messages name the file."""
+    def to_toml(self) -> str:
+        """The whole configuration as TOML (every value, SI units), which
+        ``from_toml`` and ``hemopt --config`` read back to the same values."""
+    def __getitem__(self, key: str) -> float:
+        """The ``[hem]`` value ``key`` in its SI unit (``parameters()`` lists
+        each key with its unit)."""
+    def __setitem__(self, key: str, value: float) -> None:
+        """Set the ``[hem]`` value ``key`` (SI unit), validated as ``[hem]``
+        is; the configuration is unchanged when it is refused."""
+    def __contains__(self, key: str) -> bool:
+        """Whether ``key`` is a real-valued ``[hem]`` key."""
+    def keys(self) -> list[str]:
+        """The real-valued ``[hem]`` keys, in the order of ``parameters()``."""
+    def hem(self) -> dict[str, float]:
+        """Every real-valued ``[hem]`` key with its value (SI units)."""
+    def with_hem(self, **values: float) -> Config:
+        """A copy with the given ``[hem]`` values (SI units), validated
+        together; this configuration is left as it is."""
+    def design_variables(self) -> list[Variable]:
+        """The ``[design] variables`` in order: the columns of a design
+        array, each a ratio to the original mount's value within
+        ``[lower, upper]`` (dimensionless)."""
     def __eq__(self, other: object) -> bool: ...
     def __copy__(self) -> Config: ...
     def __deepcopy__(self, memo: Any) -> Config: ...
@@ -191,7 +211,8 @@ def modes(
     rubber_only: bool = False,
 ) -> dict[str, Any]:
     """The modes of model No. 1 or 2 for ``design`` (default the baseline):
-    the document of ``hemopt modes --json`` (``modes``: undamped, each
+    the document of ``hemopt modes --json`` (``frame``: the frame the
+    coordinates are named in, ISO 8855; ``modes``: undamped, each
     ``frequency_hz`` and ``description``; ``damped``: per linearization of the
     decoupler, each mode's ``frequency_hz``, ``damped_frequency_hz``,
     ``damping_ratio``, energy shares; ``crossings`` with the engine
