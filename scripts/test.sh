@@ -39,8 +39,9 @@ scripts/setup-python.sh
 # The hemopt that the tests above built, and the FMU's library in the same
 # (test) profile; the FMU goes into a folder of its own. The Python package's
 # crate is built with them, so that hemopt is compiled once with the features
-# all three need (the package's build below then reuses it); as an extension
-# module, it does not link libpython.
+# all three need (the package's build below reuses it, and rebuilds only PyO3,
+# rust-numpy and the module, which maturin hands a PyO3 configuration file of
+# its own); as an extension module, it does not link libpython.
 PYO3_BUILD_EXTENSION_MODULE=1 PYO3_PYTHON="$PWD/target/python-venv/bin/python" \
   cargo build --profile test -p hemopt -p hemopt-fmu -p hemopt-python
 rm -rf target/fmu-test

@@ -4,11 +4,11 @@
     python overhead.py --hemopt target/release/hemopt
 
 1. One evaluation (model No. 3, the paper's optimum of Table I against the
-   baseline, the configured run-up), ``--repeat`` times: the wall time of
-   ``hemopt.evaluate`` from Python, the part of it hemopt worked (its
-   ``started_unix_s`` to ``finished_unix_s``), and the wall time of the same
-   evaluation as ``hemopt objective`` (a process each, started by Python).
-   Medians.
+   baseline, the configured run-up), ``--repeat`` times: the CPU time of
+   ``hemopt.evaluate`` from Python (this process's, on one hemopt thread)
+   and the CPU time of the same evaluation as ``hemopt objective --json``
+   (a process each, started by Python; its user and system time). Medians:
+   CPU time, since the machine may be shared.
 2. 64 designs (drawn in the design box, seed 1) in one ``hemopt.evaluate``,
    on one thread and on two: wall time and the process's CPU time.
 """
@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import resource
 import statistics
 import subprocess
 import time
@@ -39,24 +40,22 @@ def main() -> None:
 
     calls, work, cli = [], [], []
     ratios = ",".join(repr(r) for r in PAPER_OPTIMUM)
+    cmd = [a.hemopt, "objective", "--model", str(a.model), "--ratios", ratios, "--json"]
     for _ in range(a.repeat):
-        t0 = time.perf_counter()
-        r = hemopt.evaluate(cfg, a.model, [PAPER_OPTIMUM], measures=True)
-        calls.append(time.perf_counter() - t0)
+        c0 = time.process_time()
+        r = hemopt.evaluate(cfg, a.model, [PAPER_OPTIMUM], measures=True, threads=1)
+        calls.append(time.process_time() - c0)
         work.append(r["finished_unix_s"] - r["started_unix_s"])
-        t0 = time.perf_counter()
-        subprocess.run(
-            [a.hemopt, "objective", "--model", str(a.model), "--ratios", ratios, "--json"],
-            check=True,
-            capture_output=True,
-        )
-        cli.append(time.perf_counter() - t0)
+        u0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        subprocess.run(cmd, check=True, capture_output=True)
+        u1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cli.append((u1.ru_utime - u0.ru_utime) + (u1.ru_stime - u0.ru_stime))
     m = statistics.median
     print(
-        f"one evaluation, model No. {a.model} (design and baseline), median of {a.repeat}: "
-        f"hemopt.evaluate {1e3 * m(calls):.2f} ms wall, of which hemopt worked {1e3 * m(work):.2f} ms "
-        f"(overhead {1e3 * m(c - w for c, w in zip(calls, work)):.2f} ms); "
-        f"hemopt objective {1e3 * m(cli):.2f} ms wall"
+        f"one evaluation, model No. {a.model} (the design and the baseline), median of {a.repeat}: "
+        f"hemopt.evaluate {1e3 * m(calls):.1f} ms CPU (its work {1e3 * m(work):.1f} ms wall); "
+        f"hemopt objective {1e3 * m(cli):.1f} ms CPU (a process: start, configuration, output); "
+        f"difference {1e3 * (m(calls) - m(cli)):+.1f} ms CPU"
     )
 
     designs = np.random.default_rng(1).uniform(0.5, 2.0, size=(64, 5))
