@@ -7,7 +7,7 @@
 //!
 //! ## Modules
 //!
-//! - [`door`]: every call into hemopt, with plain Rust values (the one file
+//! - [`door`]: every call into hemopt, with plain Rust values (the one folder
 //!   that changes when hemopt's library API does);
 //! - [`run`]: the work on a thread of its own with the GIL released, a
 //!   keyboard interrupt seen while it runs;

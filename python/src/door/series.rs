@@ -1,0 +1,176 @@
+//! A time series of a design, and the modes of a vehicle model.
+
+use std::sync::atomic::AtomicBool;
+
+use hemopt::cli::args::open_closed;
+use hemopt::error::{bound, num, HemoptError, SpeedAt};
+use hemopt::models::{self, sample, ModelKind};
+use hemopt::scenario::{Duty, Scenario};
+use hemopt_core::excitation::SpeedProfile;
+
+use super::{design, input, Config, Result};
+
+/// What a time series runs under.
+#[derive(Debug, Clone, Copy)]
+pub enum Run {
+    /// One of the mount's duties (the run-up among them).
+    Duty(Duty),
+    /// The engine at `rpm` for `duration_s` (s) on a still ground.
+    Constant {
+        /// Engine speed (rpm).
+        rpm: f64,
+        /// Duration (s).
+        duration_s: f64,
+    },
+}
+
+/// The longest run at constant speed (s), as `hemopt simulate --duration`.
+pub const MAX_DURATION_S: f64 = 600.0;
+
+/// A time series: each column's name (quantity and unit) and values.
+#[derive(Debug, Clone)]
+pub struct Series {
+    /// Column names, in the order of `hemopt simulate`'s CSV.
+    pub columns: Vec<&'static str>,
+    /// Each column's values, one per sample.
+    pub values: Vec<Vec<f64>>,
+}
+
+/// The scenario of `run` under `cfg`.
+fn scenario(cfg: &Config, run: Run) -> Result<Scenario> {
+    match run {
+        Run::Duty(d) => Scenario::new(cfg, d),
+        Run::Constant { rpm, duration_s } => {
+            let p = SpeedProfile::constant(rpm).map_err(|_| {
+                input(
+                    "rpm",
+                    format!("{} is out of range: allowed (0, 20000]", num(rpm)),
+                )
+            })?;
+            let d = open_closed("duration_s", duration_s, 0.0, MAX_DURATION_S)?;
+            Scenario::driven(cfg, p, d).map_err(|e| match e.field {
+                "objective.t_start" => input(
+                    "duration_s",
+                    format!(
+                        "{} is shorter than one sample: allowed [{}, {}]",
+                        num(d),
+                        bound(1.0 / cfg.objective.sample_rate_hz),
+                        num(MAX_DURATION_S)
+                    ),
+                ),
+                _ => e.into(),
+            })
+        }
+    }
+}
+
+/// The time series of design `ratios` (default: the baseline) in model
+/// `kind` under `run`, as `hemopt simulate` writes it; a set `cancel` stops
+/// it at the next sample.
+pub fn simulate(
+    cfg: &Config,
+    kind: ModelKind,
+    ratios: Option<&[f64]>,
+    run: Run,
+    cancel: Option<&AtomicBool>,
+) -> Result<Series> {
+    hemopt::design::check_applies(cfg, kind)?;
+    let space = cfg.design_space()?;
+    let design = design(cfg, "design", ratios)?;
+    let scenario = scenario(cfg, run)?;
+    let at = scenario.engine_on().then_some(SpeedAt(*scenario.profile()));
+    let fail = |e: HemoptError| {
+        e.in_run(
+            format!(
+                "model No. {}, {}, {}",
+                kind.number(),
+                scenario.name(),
+                space.context(&design.ratios())
+            ),
+            at,
+            hemopt::study::hint(cfg),
+        )
+    };
+    let scenario = if kind.feels_road_through_base() {
+        models::base::with_body(cfg, scenario.clone()).map_err(fail)?
+    } else {
+        scenario.clone()
+    };
+    let on_road = scenario.road().is_some();
+    let columns = sample::columns(kind, on_road);
+    let mut values: Vec<Vec<f64>> = vec![Vec::new(); columns.len()];
+    let stopped = || cancel.is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed));
+    models::stream(cfg, kind, &design, &scenario, |s| {
+        if stopped() {
+            return Err(HemoptError::Interrupted);
+        }
+        for (col, v) in values.iter_mut().zip(sample::row(kind, on_road, s)) {
+            col.push(v);
+        }
+        Ok(())
+    })
+    .map_err(fail)?;
+    Ok(Series { columns, values })
+}
+
+// ---------------------------------------------------------------- modes
+
+/// The frame the modes' coordinates are named in, as `hemopt modes` says it.
+const MODES_FRAME: &str = "ISO 8855: x forward, y left, z up";
+
+/// The document `hemopt modes --json` prints for model `n` (1 or 2) and
+/// design `ratios` (default: the baseline): the undamped modes (rubber only,
+/// or with the locked fluid as a stiffness), the damped modes of the whole
+/// linearized model with the decoupler locked and free, and the engine
+/// orders crossing them within the run-up.
+pub fn modes(
+    cfg: &Config,
+    n: i64,
+    ratios: Option<&[f64]>,
+    rubber_only: bool,
+) -> Result<serde_json::Value> {
+    use hemopt::modes::damped::{damped_modes, DampedMode, Linearization};
+    use hemopt::modes::FluidTreatment;
+    let kind = match n {
+        1 => ModelKind::Full,
+        2 => ModelKind::Powertrain,
+        n => {
+            return Err(input(
+                "model",
+                format!("{} has no modal analysis: allowed 1 or 2", num(n as f64)),
+            ))
+        }
+    };
+    hemopt::design::check_applies(cfg, kind)?;
+    let design = design(cfg, "design", ratios)?;
+    let (fluid, fluid_name) = if rubber_only {
+        (FluidTreatment::RubberOnly, "rubber only")
+    } else {
+        (FluidTreatment::LockedStatic, "decoupler locked")
+    };
+    let hem = cfg.hem.params()?;
+    let undamped = hemopt::modes::modes_with_design(kind, &cfg.vehicle, &hem, &design, fluid)
+        .map_err(HemoptError::Vehicle)?;
+    let damped: Vec<(Linearization, Vec<DampedMode>)> = Linearization::BOTH
+        .iter()
+        .map(|&lin| Ok((lin, damped_modes(cfg, kind, &design, lin)?)))
+        .collect::<Result<_>>()?;
+    let (lo, hi) = (cfg.run_up.rpm_start, cfg.run_up.rpm_end);
+    let crossings = hemopt::modes::campbell::crossings(&damped, lo.min(hi), lo.max(hi));
+    let list: Vec<serde_json::Value> = undamped
+        .iter()
+        .map(|m| serde_json::json!({"frequency_hz": m.frequency_hz, "description": m.description}))
+        .collect();
+    let damped: Vec<serde_json::Value> = damped
+        .iter()
+        .map(|(lin, list)| serde_json::json!({"linearization": lin, "modes": list}))
+        .collect();
+    Ok(serde_json::json!({
+        "model": n,
+        "frame": MODES_FRAME,
+        "fluid": fluid_name,
+        "modes": list,
+        "damped": damped,
+        "crossings": crossings,
+    }))
+}
