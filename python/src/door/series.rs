@@ -115,21 +115,18 @@ pub fn simulate(
 
 // ---------------------------------------------------------------- modes
 
-/// The frame the modes' coordinates are named in, as `hemopt modes` says it.
-const MODES_FRAME: &str = "ISO 8855: x forward, y left, z up";
-
 /// The document `hemopt modes --json` prints for model `n` (1 or 2) and
-/// design `ratios` (default: the baseline): the undamped modes (rubber only,
-/// or with the locked fluid as a stiffness), the damped modes of the whole
-/// linearized model with the decoupler locked and free, and the engine
-/// orders crossing them within the run-up.
+/// design `ratios` (default: the baseline): the library's modal analysis
+/// (undamped modes, rubber only or with the locked fluid as a stiffness; the
+/// damped modes of the whole linearized model under both linearizations of
+/// the decoupler; the engine orders crossing them within the run-up) in the
+/// command line's JSON, without a Campbell diagram.
 pub fn modes(
     cfg: &Config,
     n: i64,
     ratios: Option<&[f64]>,
     rubber_only: bool,
 ) -> Result<serde_json::Value> {
-    use hemopt::modes::damped::{damped_modes, DampedMode, Linearization};
     use hemopt::modes::FluidTreatment;
     let kind = match n {
         1 => ModelKind::Full,
@@ -143,34 +140,15 @@ pub fn modes(
     };
     hemopt::design::check_applies(cfg, kind)?;
     let design = design(cfg, "design", ratios)?;
-    let (fluid, fluid_name) = if rubber_only {
-        (FluidTreatment::RubberOnly, "rubber only")
+    let fluid = if rubber_only {
+        FluidTreatment::RubberOnly
     } else {
-        (FluidTreatment::LockedStatic, "decoupler locked")
+        FluidTreatment::LockedStatic
     };
-    let hem = cfg.hem.params()?;
-    let undamped = hemopt::modes::modes_with_design(kind, &cfg.vehicle, &hem, &design, fluid)
-        .map_err(HemoptError::Vehicle)?;
-    let damped: Vec<(Linearization, Vec<DampedMode>)> = Linearization::BOTH
-        .iter()
-        .map(|&lin| Ok((lin, damped_modes(cfg, kind, &design, lin)?)))
-        .collect::<Result<_>>()?;
-    let (lo, hi) = (cfg.run_up.rpm_start, cfg.run_up.rpm_end);
-    let crossings = hemopt::modes::campbell::crossings(&damped, lo.min(hi), lo.max(hi));
-    let list: Vec<serde_json::Value> = undamped
-        .iter()
-        .map(|m| serde_json::json!({"frequency_hz": m.frequency_hz, "description": m.description}))
-        .collect();
-    let damped: Vec<serde_json::Value> = damped
-        .iter()
-        .map(|(lin, list)| serde_json::json!({"linearization": lin, "modes": list}))
-        .collect();
-    Ok(serde_json::json!({
-        "model": n,
-        "frame": MODES_FRAME,
-        "fluid": fluid_name,
-        "modes": list,
-        "damped": damped,
-        "crossings": crossings,
-    }))
+    let analysis = hemopt::modes::analysis::analyse(cfg, kind, &design, fluid)?;
+    let mut doc = hemopt::report::modes::json(&analysis, None);
+    if let Some(m) = doc.as_object_mut() {
+        m.remove("campbell_svg");
+    }
+    Ok(doc)
 }
