@@ -60,3 +60,7 @@ PATH="$PWD/target/python-venv/bin:$PATH" CARGO_PROFILE_DEV_OPT_LEVEL=2 MATURIN_P
   --no-build-isolation --no-deps --force-reinstall ./python
 PYTHONDONTWRITEBYTECODE=1 HEMOPT=target/debug/hemopt \
   target/python-venv/bin/python -m pytest -q -p no:cacheprovider python/tests
+# The type stubs against the module as built: every function, class and
+# argument of hemopt._native in hemopt/_native.pyi, and the Python part typed.
+# Run from target/, where its cache goes.
+(cd target && python-venv/bin/python -m mypy.stubtest hemopt)

@@ -3,10 +3,26 @@
 from __future__ import annotations
 
 import os
-from typing import Any, Literal, Sequence, TypedDict, overload
+from typing import Any, Literal, Sequence, TypedDict, final, overload, type_check_only
 
 import numpy as np
 import numpy.typing as npt
+
+__all__ = [
+    "Config",
+    "InputError",
+    "HemoptError",
+    "parameters",
+    "evaluate",
+    "_check",
+    "dynamic_stiffness",
+    "log_frequencies",
+    "optimize",
+    "_fit",
+    "simulate",
+    "modes",
+    "POLL_S",
+]
 
 POLL_S: float
 """How often a call looks for Ctrl-C while hemopt works (s)."""
@@ -20,6 +36,7 @@ class HemoptError(RuntimeError):
     """A computation that failed, in the user's terms: model, design, time and
     engine speed (the command line's exit status 1)."""
 
+@type_check_only
 class Variable(TypedDict):
     name: str
     symbol: str
@@ -27,6 +44,7 @@ class Variable(TypedDict):
     lower: float
     upper: float
 
+@type_check_only
 class Parameter(TypedDict):
     name: str
     symbol: str
@@ -37,6 +55,7 @@ class Parameter(TypedDict):
     default: float
     meaning: str
 
+@final
 class Config:
     """A hemopt configuration: the built-in defaults with what a TOML text or
     file changes, validated. ``cfg["k_r"]`` reads a ``[hem]`` value (SI
@@ -59,13 +78,13 @@ class Config:
     def to_toml(self) -> str:
         """The whole configuration as TOML (every value, SI units), which
         ``from_toml`` and ``hemopt --config`` read back to the same values."""
-    def __getitem__(self, key: str) -> float:
+    def __getitem__(self, key: str, /) -> float:
         """The ``[hem]`` value ``key`` in its SI unit (``parameters()`` lists
         each key with its unit)."""
-    def __setitem__(self, key: str, value: float) -> None:
+    def __setitem__(self, key: str, value: float, /) -> None:
         """Set the ``[hem]`` value ``key`` (SI unit), validated as ``[hem]``
         is; the configuration is unchanged when it is refused."""
-    def __contains__(self, key: str) -> bool:
+    def __contains__(self, key: str, /) -> bool:
         """Whether ``key`` is a real-valued ``[hem]`` key."""
     def keys(self) -> list[str]:
         """The real-valued ``[hem]`` keys, in the order of ``parameters()``."""
@@ -78,14 +97,21 @@ class Config:
         """The ``[design] variables`` in order: the columns of a design
         array, each a ratio to the original mount's value within
         ``[lower, upper]`` (dimensionless)."""
-    def __eq__(self, other: object) -> bool: ...
+    def __eq__(self, value: object, /) -> bool:
+        """Whether both configurations hold the same values."""
+    def __repr__(self) -> str:
+        """``hemopt.Config(k_r=…, …)``: the ``[hem]`` values that differ
+        from the built-in ones (``…`` when other tables differ too)."""
     def __copy__(self) -> Config: ...
     def __deepcopy__(self, memo: Any) -> Config: ...
+    def __reduce__(self) -> tuple[Any, ...]:
+        """Pickled as its TOML text (``from_toml`` rebuilds it)."""
 
 def parameters() -> list[Parameter]:
     """The mount's real-valued ``[hem]`` parameters: key, symbol, SI unit,
     allowed range, built-in value, meaning."""
 
+@type_check_only
 class Measures(TypedDict):
     objective: npt.NDArray[np.float64]
     """(n,): the duty's objective of each design, in ``objective_unit``: the
@@ -121,7 +147,14 @@ def evaluate(
     *,
     measures: Literal[False] = ...,
     threads: int | None = ...,
-) -> npt.NDArray[np.float64]: ...
+) -> npt.NDArray[np.float64]:
+    """Each row of ``designs`` (an ``(n, k)`` array of ratios in the order of
+    ``[design] variables``) in model No. ``model`` (1, 2 or 3) under ``duty``
+    (``"run-up"``, ``"idle"``, ``"road"``, ``"idle+road"``), against the
+    baseline, on every core (``threads``: a pool of that many instead) with
+    the GIL released. Returns the ``(n,)`` objectives, or with
+    ``measures=True`` every measure."""
+
 @overload
 def evaluate(
     config: Config,
@@ -132,22 +165,6 @@ def evaluate(
     measures: Literal[True],
     threads: int | None = ...,
 ) -> Measures: ...
-def evaluate(
-    config: Config,
-    model: int,
-    designs: npt.ArrayLike,
-    duty: str = "run-up",
-    *,
-    measures: bool = False,
-    threads: int | None = None,
-) -> npt.NDArray[np.float64] | Measures:
-    """Each row of ``designs`` (an ``(n, k)`` array of ratios in the order of
-    ``[design] variables``) in model No. ``model`` (1, 2 or 3) under ``duty``
-    (``"run-up"``, ``"idle"``, ``"road"``, ``"idle+road"``), against the
-    baseline, on every core (``threads``: a pool of that many instead) with
-    the GIL released. Returns the ``(n,)`` objectives, or with
-    ``measures=True`` every measure."""
-
 def _check(config: Config, model: int, designs: npt.ArrayLike, duty: str = ...) -> None: ...
 def dynamic_stiffness(
     config: Config, frequencies_hz: npt.ArrayLike, amplitude_m: float

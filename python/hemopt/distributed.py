@@ -58,7 +58,7 @@ def _toml(config: Config | str) -> str:
     raise InputError(f"config: give a hemopt.Config or its TOML text, not {type(config).__name__}")
 
 
-def _part(text: str, model: int, designs: np.ndarray, duty: str, first: int, threads: int | None) -> dict:
+def _part(text: str, model: int, designs: np.ndarray, duty: str, first: int, threads: int | None) -> Any:
     """One worker's share: ``designs`` (rows ``first`` on of the whole) as one
     batch on ``threads`` hemopt threads (default: the worker's own)."""
     if threads is None:
@@ -129,7 +129,7 @@ def evaluate(
     addresses = sorted(workers)
     threads = [max(1, int(workers[a].get("nthreads", 1))) for a in addresses]
     n = designs.shape[0]
-    futures = []
+    futures: list[Any] = []
     for address, nthreads, (lo, hi) in zip(addresses, threads, _shares(n, threads)):
         if hi == lo and (futures or n > 0):
             continue
