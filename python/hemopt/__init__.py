@@ -129,7 +129,8 @@ def fit(
 
     Returns the document of ``hemopt fit --json`` (``parameters`` with each
     value, standard error and unit; residuals; correlations; warnings;
-    starts) with ``config``: ``config`` with the fitted values.
+    starts; ``work``: the estimated and the taken CPU time, s) with
+    ``config``: ``config`` with the fitted values.
     """
     if isinstance(params, str):
         params = [p.strip() for p in params.split(",")]

@@ -137,6 +137,9 @@ def test_fit_of_files_and_of_a_dataframe_equals_hemopt_fit(cli):
     assert fitted == t.pop("config")
     for d in (r, t, doc):
         d.pop("seconds")
+        # The estimate and the CPU time taken, as the command line gives
+        # them; the time differs from run to run.
+        assert set(d.pop("work")) == {"estimated_cpu_s", "cpu_s"}
     doc.pop("out")
     assert r == doc
     assert t == doc

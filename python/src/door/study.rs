@@ -81,10 +81,26 @@ pub fn fit(
     let mut settings = FitSettings::new(names);
     settings.starts = starts;
     settings.seed = seed;
-    let t0 = std::time::Instant::now();
+    let estimate = hemopt::work::fit(
+        measured.len(),
+        settings.names.len(),
+        settings.starts,
+        settings.max_iterations,
+        &settings.dynstiff,
+    );
+    let (t0, clock) = (
+        std::time::Instant::now(),
+        hemopt::cpu_time::CpuClock::start(),
+    );
     let outcome = hemopt::fit::fit(&base, &measured, &settings)?;
-    let seconds = t0.elapsed().as_secs_f64();
-    let mut json = hemopt::report::fit::json(&outcome, "", seconds);
+    let time = hemopt::report::fit::FitTime {
+        seconds: t0.elapsed().as_secs_f64(),
+        work: hemopt::cpu_time::WorkFigures {
+            estimated_cpu_s: estimate.cpu_seconds,
+            cpu_s: clock.seconds(),
+        },
+    };
+    let mut json = hemopt::report::fit::json(&outcome, "", &time);
     if let Some(doc) = json.as_object_mut() {
         doc.remove("out");
     }
