@@ -102,7 +102,55 @@ pub fn wheelbase_m(cfg: &Config) -> f64 {
     (s.rear.position_x_m - s.front.position_x_m).abs()
 }
 
+/// The longest run at constant speed (s), `hemopt simulate --duration` and the
+/// Python package's `duration_s`.
+pub const MAX_DURATION_S: f64 = 600.0;
+
 impl Scenario {
+    /// A run at the constant speed `rpm` for `duration_s`, the forcing on, the
+    /// window the whole run; the errors name `fields` (the speed's and the
+    /// duration's option, as the caller calls them).
+    pub fn at_speed(
+        cfg: &Config,
+        rpm: f64,
+        duration_s: f64,
+        fields: (&str, &str),
+    ) -> Result<Scenario, HemoptError> {
+        use crate::error::{bound, num};
+        let input = |field: &str, message: String| HemoptError::Input {
+            field: field.into(),
+            message,
+        };
+        let p = SpeedProfile::constant(rpm).map_err(|_| {
+            input(
+                fields.0,
+                format!("{} is out of range: allowed (0, 20000]", num(rpm)),
+            )
+        })?;
+        if !(duration_s.is_finite() && duration_s > 0.0 && duration_s <= MAX_DURATION_S) {
+            return Err(input(
+                fields.1,
+                format!(
+                    "{} is out of range: allowed (0, {}]",
+                    num(duration_s),
+                    bound(MAX_DURATION_S)
+                ),
+            ));
+        }
+        Scenario::driven(cfg, p, duration_s).map_err(|e| match e.field {
+            "objective.t_start" => input(
+                fields.1,
+                format!(
+                    "{} is shorter than one sample: allowed [{}, {}]",
+                    num(duration_s),
+                    bound(1.0 / cfg.objective.sample_rate_hz),
+                    num(MAX_DURATION_S)
+                ),
+            ),
+            _ => e.into(),
+        })
+    }
+
     /// The scenario of `duty` under `cfg`.
     pub fn new(cfg: &Config, duty: Duty) -> Result<Self, HemoptError> {
         let fs = cfg.objective.sample_rate_hz;

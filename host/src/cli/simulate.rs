@@ -4,10 +4,9 @@
 //! (`crate::scenario`).
 
 use clap::Args;
-use hemopt_core::excitation::SpeedProfile;
 
 use super::{args, Ctx};
-use crate::error::{bound, num, HemoptError, SpeedAt};
+use crate::error::{num, HemoptError, SpeedAt};
 use crate::models::{self, base, sample};
 use crate::output::stdout::{emit, emit_json};
 use crate::report::simulation::{self, Simulated};
@@ -42,9 +41,6 @@ pub struct SimulateArgs {
     pub out: std::path::PathBuf,
 }
 
-/// The longest simulation at constant speed (s).
-pub const MAX_DURATION_S: f64 = 600.0;
-
 /// The scenario the options ask for.
 fn scenario(ctx: &Ctx, a: &SimulateArgs) -> Result<Scenario, HemoptError> {
     let cfg = &ctx.cfg;
@@ -65,25 +61,7 @@ fn scenario(ctx: &Ctx, a: &SimulateArgs) -> Result<Scenario, HemoptError> {
         }
         return Scenario::run_up(cfg);
     };
-    let p = SpeedProfile::constant(rpm).map_err(|_| {
-        args::input(
-            "--rpm",
-            format!("{} is out of range: allowed (0, 20000]", num(rpm)),
-        )
-    })?;
-    let d = args::open_closed("--duration", a.duration.unwrap_or(1.0), 0.0, MAX_DURATION_S)?;
-    Scenario::driven(cfg, p, d).map_err(|e| match e.field {
-        "objective.t_start" => args::input(
-            "--duration",
-            format!(
-                "{} is shorter than one sample: allowed [{}, {}]",
-                num(d),
-                bound(1.0 / cfg.objective.sample_rate_hz),
-                num(MAX_DURATION_S)
-            ),
-        ),
-        _ => e.into(),
-    })
+    Scenario::at_speed(cfg, rpm, a.duration.unwrap_or(1.0), ("--rpm", "--duration"))
 }
 
 /// Run `hemopt simulate`.

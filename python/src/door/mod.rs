@@ -29,7 +29,8 @@ mod study;
 pub use batch::{
     check_designs, dynamic_stiffness, evaluate, log_frequencies, Batch, StiffnessPoint,
 };
-pub use series::{modes, simulate, Run, Series, MAX_DURATION_S};
+pub use hemopt::scenario::MAX_DURATION_S;
+pub use series::{modes, simulate, Run, Series};
 pub use study::{fit, optimize, FitData, Fitted};
 
 /// What every call returns.

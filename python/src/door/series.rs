@@ -2,11 +2,9 @@
 
 use std::sync::atomic::AtomicBool;
 
-use hemopt::cli::args::open_closed;
-use hemopt::error::{bound, num, HemoptError, SpeedAt};
+use hemopt::error::{num, HemoptError, SpeedAt};
 use hemopt::models::{self, sample, ModelKind};
 use hemopt::scenario::{Duty, Scenario};
-use hemopt_core::excitation::SpeedProfile;
 
 use super::{design, input, Config, Result};
 
@@ -24,9 +22,6 @@ pub enum Run {
     },
 }
 
-/// The longest run at constant speed (s), as `hemopt simulate --duration`.
-pub const MAX_DURATION_S: f64 = 600.0;
-
 /// A time series: each column's name (quantity and unit) and values.
 #[derive(Debug, Clone)]
 pub struct Series {
@@ -41,25 +36,7 @@ fn scenario(cfg: &Config, run: Run) -> Result<Scenario> {
     match run {
         Run::Duty(d) => Scenario::new(cfg, d),
         Run::Constant { rpm, duration_s } => {
-            let p = SpeedProfile::constant(rpm).map_err(|_| {
-                input(
-                    "rpm",
-                    format!("{} is out of range: allowed (0, 20000]", num(rpm)),
-                )
-            })?;
-            let d = open_closed("duration_s", duration_s, 0.0, MAX_DURATION_S)?;
-            Scenario::driven(cfg, p, d).map_err(|e| match e.field {
-                "objective.t_start" => input(
-                    "duration_s",
-                    format!(
-                        "{} is shorter than one sample: allowed [{}, {}]",
-                        num(d),
-                        bound(1.0 / cfg.objective.sample_rate_hz),
-                        num(MAX_DURATION_S)
-                    ),
-                ),
-                _ => e.into(),
-            })
+            Scenario::at_speed(cfg, rpm, duration_s, ("rpm", "duration_s"))
         }
     }
 }
