@@ -17,7 +17,8 @@
 //! of a Rosenbrock matrix,
 //! solved along its sparsity; `params.rs` the raw parameters, their baseline and
 //! their validation; `design.rs` the paper's design ratios; `shaker.rs` the mount on
-//! a test rig.
+//! a test rig; `switchable.rs` the second, valve-switched inertia track and the
+//! border it adds to the block.
 
 use crate::real::Real;
 
@@ -25,6 +26,7 @@ mod block;
 mod design;
 mod params;
 mod shaker;
+mod switchable;
 
 pub(crate) use block::regular_pivots;
 pub use block::FluidBlock;
@@ -36,6 +38,10 @@ pub use params::{
     HEM_VALUE_NAMES,
 };
 pub use shaker::Shaker;
+pub use switchable::{
+    SwitchableBlock, Track, TrackBorder, TrackPartials, TrackRaw, Q_S, TRACK_PARAMETERS,
+    TRACK_STATES, TRACK_STATE_NAMES, TRACK_VALUES, U_V, VALVE_OPENING_MIN,
+};
 
 /// Number of fluid states of one mount.
 pub const HEM_STATES: usize = 7;

@@ -18,10 +18,17 @@
 //! solves its Rosenbrock systems through the mount's [`FluidBlock`](crate::hem::FluidBlock)
 //! and the mechanical complement of eq. (10). Model No. 3 on an ECU is this model
 //! with [`Rosenbrock`] at a fixed step through [`SingleSolve`] ([`ecu_integrator`]).
+//!
+//! `switchable.rs`: the same model on the switchable mount ([`SwitchableSingle`],
+//! the mount's second track and valve added to these nine states).
 
 mod solve;
+mod switchable;
 
 pub use solve::SingleSolve;
+pub use switchable::{
+    join, split, switchable_ecu_integrator, SwitchableSingle, SwitchableSolve, SWITCHABLE_STATES,
+};
 
 use crate::error::ParamError;
 use crate::excitation::{OrderCoeffs, SpeedProfile};
