@@ -15,14 +15,16 @@
 //! - [`hem`]: the mount of seed eqs. (1)–(9) and their analytic partial derivatives:
 //!   validated parameters, fluid state, forces on the upper end and on the base, the
 //!   fluid's energy, and the mount's block of a Rosenbrock matrix solved along its
-//!   sparsity;
+//!   sparsity; the switchable mount's second track and valve, and the border they
+//!   add to a Rosenbrock matrix;
 //! - [`excitation`]: engine-order forcing of eq. (11) over a speed profile (speed,
 //!   crank angle, speed rate, fade-in);
 //! - [`ode`]: RK4, Dormand–Prince 5(4) and one Rosenbrock engine (Ros23, Rodas4 with
 //!   dense output) over a linear-solve trait, with shared step control;
 //! - [`single`]: model No. 3, a mass on one mount, eq. (10), on a still or a moving
 //!   base, its structured solve (the mount's block and the complement of the two
-//!   mechanical states) and the ECU integrator;
+//!   mechanical states) and the ECU integrator; the same model on the switchable
+//!   mount;
 //! - [`objective`]: streaming band-limited mean square and the sampling loop;
 //! - [`comfort`]: the ISO 2631-1 `W_k` weighting of seated vertical acceleration,
 //!   a streaming filter of the objective's second-order sections;

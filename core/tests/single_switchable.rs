@@ -232,3 +232,32 @@ fn the_bordered_solve_gives_the_dense_lu_trajectory_while_the_valve_moves() {
         scale[9]
     );
 }
+
+#[test]
+fn the_parameter_table_of_the_docs_is_the_code_s() {
+    use hemopt_core::hem::TRACK_PARAMETERS;
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../docs/parameters.md"
+    ))
+    .expect("docs/parameters.md");
+    let rows: Vec<Vec<&str>> = text
+        .lines()
+        .filter(|l| l.starts_with("| `switch."))
+        .map(|l| l.trim_matches('|').split('|').map(str::trim).collect())
+        .collect();
+    assert_eq!(rows.len(), TRACK_PARAMETERS.len(), "one row per parameter");
+    for (p, row) in TRACK_PARAMETERS.iter().zip(&rows) {
+        assert_eq!(row[0], format!("`{}`", p.path));
+        assert_eq!(row[1], p.symbol, "{}", p.path);
+        assert_eq!(row[2].parse::<f64>().unwrap(), p.default, "{}", p.path);
+        assert_eq!(row[3], p.unit, "{}", p.path);
+        let open = if p.min_exclusive { '(' } else { '[' };
+        let (lo, hi) = row[4][1..row[4].len() - 1].split_once(", ").unwrap();
+        assert!(row[4].starts_with(open), "{}: {}", p.path, row[4]);
+        assert_eq!(lo.parse::<f64>().unwrap(), p.min, "{}", p.path);
+        assert_eq!(hi.parse::<f64>().unwrap(), p.max, "{}", p.path);
+        assert_eq!(row[5], p.meaning, "{}", p.path);
+        assert_eq!(row[6], p.source, "{}", p.path);
+    }
+}

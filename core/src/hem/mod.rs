@@ -17,7 +17,7 @@
 //! of a Rosenbrock matrix,
 //! solved along its sparsity; `params.rs` the raw parameters, their baseline and
 //! their validation; `design.rs` the paper's design ratios; `shaker.rs` the mount on
-//! a test rig; `switchable.rs` the second, valve-switched inertia track and the
+//! a test rig; `switchable/` the second, valve-switched inertia track and the
 //! border it adds to the block.
 
 use crate::real::Real;
