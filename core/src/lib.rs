@@ -28,6 +28,8 @@
 //! - [`objective`]: streaming band-limited mean square and the sampling loop;
 //! - [`comfort`]: the ISO 2631-1 `W_k` weighting of seated vertical acceleration,
 //!   a streaming filter of the objective's second-order sections;
+//! - [`control`]: the switchable mount's valve controller, engine speed and body
+//!   acceleration to a valve command with hysteresis and a minimum dwell;
 //! - [`dts`]: Directed Tabu Search as an ask/tell state machine with const-capacity
 //!   memories; `testfns` (feature `testfns`, off by default): its benchmark
 //!   functions, for the host's benchmark and the tests.
@@ -39,6 +41,7 @@
 #![warn(missing_docs)]
 
 pub mod comfort;
+pub mod control;
 pub mod dts;
 pub mod error;
 pub mod excitation;
