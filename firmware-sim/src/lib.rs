@@ -7,6 +7,8 @@
 //!   under a constant-speed and a run-up excitation;
 //! - `tuning`: Directed Tabu Search in `f32` tuning model No. 3 on board;
 //! - `integrators`: instructions per step of the candidate integrators;
+//! - `switch-control`: the switchable mount's valve controller in `f32` over a
+//!   drive-away trace ([`switching`]);
 //! - `defmt-smoke`: the core's `defmt` derives, linked.
 //!
 //! Each prints machine-readable `key=value` lines over semihosting and leaves
@@ -14,7 +16,8 @@
 //! numbers are printed as eight significant digits followed by their exact IEEE
 //! bits (`7.6432568e2/0x443f14d8`), so a checker compares them bit for bit.
 //!
-//! [`setup`] (the inputs and the ECU objective) and [`tuning`] (the DTS loop) compile
+//! [`setup`] (the inputs and the ECU objective), [`tuning`] (the DTS loop) and
+//! [`switching`] (the controller's trace and replay) compile
 //! on every target: the host runs them for the reference. The hardware modules
 //! ([`clock`], [`stack`], [`report`]) exist only on the firmware target; on a host
 //! each program is an empty `main`, so the workspace builds and lints everywhere.
@@ -22,6 +25,7 @@
 #![cfg_attr(target_os = "none", no_std)]
 
 pub mod setup;
+pub mod switching;
 pub mod tuning;
 
 #[cfg(target_os = "none")]

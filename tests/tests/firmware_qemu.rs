@@ -12,6 +12,9 @@
 //! - on-board tuning equals the host's `f32` run of the same DTS bit for bit, and
 //!   its best design is within [`TUNING_REL_TOL`] of the host `f64` run's best,
 //!   both judged by the `f64` reference;
+//! - the valve controller on board writes the host's commands over the same
+//!   drive-away trace, the host's `f32` and `f64` controllers alike, at the
+//!   periods where the trace crosses the switching band's edges;
 //! - every budget of `firmware-sim/budgets.toml`.
 //!
 //! A missing QEMU or thumb target is installed (`apt-get`, `rustup`); if that fails
@@ -32,7 +35,7 @@ use hemopt_core::excitation::SpeedProfile;
 use hemopt_core::hem::{DesignRatios, HemRaw, HEM_VALUE_NAMES};
 use hemopt_core::objective::Window;
 use hemopt_core::single::{SINGLE_STATES, SINGLE_STATE_NAMES};
-use hemopt_firmware_sim::{setup, tuning};
+use hemopt_firmware_sim::{setup, switching, tuning};
 
 /// Relative tolerance of a mount-loop objective against the f64 adaptive
 /// reference. Measured: below 6e-5 over the design box and both forcings studied
@@ -198,6 +201,7 @@ struct Firmware {
     mount_loop: Run,
     tuning: Run,
     integrators: Run,
+    switch_control: Run,
 }
 
 fn firmware() -> &'static Firmware {
@@ -209,6 +213,7 @@ fn firmware() -> &'static Firmware {
             mount_loop: run(&dir.join("mount-loop")),
             tuning: run(&dir.join("tuning")),
             integrators: run(&dir.join("integrators")),
+            switch_control: run(&dir.join("switch-control")),
             dir,
         }
     })
@@ -538,6 +543,78 @@ fn on_board_tuning_is_within_tolerance_of_the_host_f64_run() {
 }
 
 // ---------------------------------------------------------------------------------
+// Valve controller
+// ---------------------------------------------------------------------------------
+
+fn parse_changes(text: &str) -> Vec<(u32, bool)> {
+    text.split_whitespace()
+        .map(|item| {
+            let (k, c) = item.split_once(':').expect("`period:command`");
+            (k.parse().expect("period"), c == "1")
+        })
+        .collect()
+}
+
+#[test]
+fn the_valve_controller_on_board_writes_the_host_s_commands() {
+    let fw = &firmware().switch_control;
+    let s = switching::SCHEDULE;
+    let road = s.road.expect("the replayed schedule tells the road");
+    assert_eq!(
+        fw.reals("input.schedule"),
+        [
+            s.open_below_rpm,
+            s.hysteresis_rpm,
+            s.dwell_s,
+            s.period_s,
+            road.accel_m_s2,
+            road.hold_s
+        ]
+        .map(|x| x as f32)
+    );
+    assert_eq!(fw.int("input.periods"), u64::from(switching::TRACE_PERIODS));
+    let on_board = parse_changes(fw.get("switch.changes"));
+    let host32 = switching::replay::<f32>(|x| x).unwrap();
+    let host64 = switching::replay::<f64>(f64::from).unwrap();
+    assert_eq!(on_board, host32.kept(), "firmware against host f32");
+    assert_eq!(host32, host64, "host f32 against host f64");
+    assert_eq!(fw.int("switch.changes_seen"), u64::from(host32.seen));
+    assert_eq!(
+        fw.int("switch.open_periods"),
+        u64::from(host32.open_periods)
+    );
+    // Where the trace leaves the band: the drive-away closes the valve at the
+    // first period at or above n_open + Δn, the return to idle opens it at the
+    // first at or below n_open (both long after the dwell).
+    let first = |from: u32, f: &dyn Fn(f32) -> bool| {
+        (from..switching::TRACE_PERIODS)
+            .find(|&k| f(switching::sample(k).0))
+            .unwrap()
+    };
+    let n_close = (s.open_below_rpm + s.hysteresis_rpm) as f32;
+    let n_open = s.open_below_rpm as f32;
+    let close = first(200, &|n| n >= n_close);
+    let reopen = first(700, &|n| n <= n_open);
+    assert!(
+        on_board.contains(&(close, false)),
+        "closes at {close}: {on_board:?}"
+    );
+    assert!(
+        on_board.contains(&(reopen, true)),
+        "opens at {reopen}: {on_board:?}"
+    );
+    assert_eq!(on_board.first(), Some(&(0, true)), "idle opens at once");
+    assert!(
+        on_board.len() >= 6,
+        "road and wander switch too: {on_board:?}"
+    );
+    println!(
+        "on board: {on_board:?}; {} instructions per controller step",
+        fw.int("switch.insns_per_step")
+    );
+}
+
+// ---------------------------------------------------------------------------------
 // Budgets
 // ---------------------------------------------------------------------------------
 
@@ -575,6 +652,7 @@ fn firmware_stays_within_its_budgets() {
         ("mount-loop", &fw.mount_loop),
         ("tuning", &fw.tuning),
         ("integrators", &fw.integrators),
+        ("switch-control", &fw.switch_control),
     ] {
         let sizes = section_sizes(&fw.dir.join(program));
         let size = |s: &str| sizes.get(s).copied().unwrap_or(0);
@@ -594,6 +672,10 @@ fn firmware_stays_within_its_budgets() {
         }
         if program == "tuning" {
             measured.push(("dts_state_bytes", run.int("dts.state_bytes")));
+        }
+        if program == "switch-control" {
+            measured.push(("insns_per_step", run.int("switch.insns_per_step")));
+            measured.push(("state_bytes", run.int("switch.state_bytes")));
         }
         let table = budgets
             .get(program)
