@@ -261,3 +261,94 @@ fn the_parameter_table_of_the_docs_is_the_code_s() {
         assert_eq!(row[6], p.source, "{}", p.path);
     }
 }
+
+/// A drive-away of model No. 3 on the switchable mount with the valve controller
+/// in the loop: idle at 800 rpm for 1 s, then to 2000 rpm in 2 s. The controller
+/// runs every 10 ms on the engine speed; the plant steps at 20 µs. Returns the
+/// RMS transmitted force over 0.5–1 s (idle), its peak over 1–3 s, and the
+/// commands' change times.
+fn drive_away(switchable: bool, track: TrackRaw<f64>) -> (f64, f64, Vec<(f64, f64)>) {
+    use hemopt_core::control::{Schedule, SwitchController};
+    let profile = SpeedProfile::run_up(800.0, 2000.0, 1.0, 2.0)
+        .unwrap()
+        .with_fade_in(0.1)
+        .unwrap();
+    let single = SingleMount::new(
+        HemParams::new(HemRaw::baseline()).unwrap(),
+        46.5,
+        forcing(),
+        profile,
+    )
+    .unwrap();
+    let sw = SwitchableSingle::new(single, Track::new(track).unwrap());
+    let schedule = Schedule {
+        road: None,
+        ..Schedule::baseline()
+    };
+    let mut ctl = SwitchController::<f64>::new(&schedule).unwrap();
+    let mut integ = fixed(RosenbrockMethod::Ros23, SwitchableSolve::default());
+    let (mut t, mut y) = (0.0, [0.0; SWITCHABLE_STATES]);
+    let (mut idle2, mut n_idle, mut peak) = (0.0, 0u32, 0.0f64);
+    let mut changes = Vec::new();
+    let mut last = 0.0;
+    for period in 0..300u32 {
+        let t0 = f64::from(period) * 0.01;
+        let c = if switchable {
+            ctl.step(profile.rpm(t0), 0.0)
+        } else {
+            0.0
+        };
+        if c != last {
+            changes.push((t0, c));
+            integ.restart();
+            last = c;
+        }
+        let m = sw.with_command(c);
+        for k in 1..=20 {
+            integ
+                .advance(&m, &mut t, &mut y, t0 + f64::from(k) * 5e-4)
+                .unwrap();
+            let f = m.output(t, &y);
+            if (0.5..=1.0).contains(&t) {
+                idle2 += f * f;
+                n_idle += 1;
+            } else if t > 1.0 {
+                peak = peak.max(f.abs());
+            }
+        }
+    }
+    ((idle2 / f64::from(n_idle)).sqrt(), peak, changes)
+}
+
+#[test]
+fn in_the_loop_the_valve_opens_at_idle_and_closes_in_the_drive_away() {
+    let (idle_passive, peak_passive, none) = drive_away(false, TrackRaw::baseline());
+    let (idle_switch, peak_switch, changes) = drive_away(true, TrackRaw::baseline());
+    // A longer track than the built-in one, for comparison.
+    let b = HemRaw::<f64>::baseline();
+    let longer = TrackRaw {
+        i_s: 0.5 * b.i_i,
+        r_s: 0.1 * b.r_i,
+        ..TrackRaw::baseline()
+    };
+    let (idle_longer, peak_longer, _) = drive_away(true, longer);
+    println!(
+        "with I_s = 0.5 I_i, R_s = 0.1 R_i: idle RMS force {idle_longer:.3} N, peak 1–3 s \
+         {peak_longer:.3} N"
+    );
+    println!(
+        "model No. 3 drive-away: idle RMS force {idle_passive:.3} N sealed, {idle_switch:.3} N \
+         switched; peak 1–3 s {peak_passive:.3} N sealed, {peak_switch:.3} N switched; \
+         commands {changes:?}"
+    );
+    assert!(none.is_empty());
+    // Opened at once, closed at the first period at or above 1000 rpm:
+    // 800 + 600 (t − 1) ≥ 1000 from t = 1.34 s on the 10 ms grid.
+    assert_eq!(changes.len(), 2, "{changes:?}");
+    assert_eq!(changes[0], (0.0, 1.0));
+    assert!(
+        (changes[1].0 - 1.34).abs() < 1e-9 && changes[1].1 == 0.0,
+        "{changes:?}"
+    );
+    assert!(idle_switch.is_finite() && peak_switch.is_finite());
+}

@@ -100,7 +100,8 @@ impl Schedule {
 /// a ratio within 1e-9 of an integer taken as that integer.
 fn periods(span: f64, period: f64) -> u32 {
     let r = span / period;
-    let n = libm::ceil(r - 1e-9 * libm::fmax(r, 1.0));
+    // ⌈x⌉ = −⌊−x⌋, through `Real` as every float function of the core.
+    let n = -Real::floor(-(r - 1e-9 * <f64 as Real>::max_of(r, 1.0)));
     // At most 60 s / 10 µs = 6e6: within u32.
     n as u32
 }

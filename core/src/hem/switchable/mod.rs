@@ -71,9 +71,9 @@ pub const TRACK_PARAMETERS: [HemParamSpec; TRACK_VALUES] = [
         min: 0.0,
         min_exclusive: true,
         max: 1e12,
-        default: 1.745e6,
+        default: 2.327e6,
         meaning: "Second (switched) track inertance",
-        source: "choice: 0.25·I_i, a short wide track",
+        source: "choice: I_i/3, open in parallel with I_i as one track of 0.25·I_i",
     },
     HemParamSpec {
         name: "r_s",
@@ -83,9 +83,9 @@ pub const TRACK_PARAMETERS: [HemParamSpec; TRACK_VALUES] = [
         min: 0.0,
         min_exclusive: false,
         max: 1e14,
-        default: 2.96e7,
+        default: 2.95e7,
         meaning: "Second track laminar resistance",
-        source: "choice: 0.1·R_i, a short wide track",
+        source: "choice: R_i/9 − R_v0, open in parallel with R_i as 0.1·R_i",
     },
     HemParamSpec {
         name: "r_v",
