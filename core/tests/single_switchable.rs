@@ -352,3 +352,45 @@ fn in_the_loop_the_valve_opens_at_idle_and_closes_in_the_drive_away() {
     );
     assert!(idle_switch.is_finite() && peak_switch.is_finite());
 }
+
+#[test]
+fn the_schedule_table_of_the_docs_is_the_built_in_schedule() {
+    use hemopt_core::control::Schedule;
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../docs/parameters.md"
+    ))
+    .expect("docs/parameters.md");
+    let s = Schedule::baseline();
+    let road = s.road.expect("the built-in schedule tells the road");
+    let want = [
+        ("switch.open_below_rpm", s.open_below_rpm),
+        ("switch.hysteresis_rpm", s.hysteresis_rpm),
+        ("switch.dwell_s", s.dwell_s),
+        ("switch.period_s", s.period_s),
+        ("switch.road_accel_m_s2", road.accel_m_s2),
+        ("switch.road_hold_s", road.hold_s),
+    ];
+    for (key, value) in want {
+        let row = text
+            .lines()
+            .find(|l| l.starts_with(&format!("| `{key}` ")))
+            .unwrap_or_else(|| panic!("no row for {key}"));
+        let cells: Vec<&str> = row.trim_matches('|').split('|').map(str::trim).collect();
+        assert_eq!(cells[2].parse::<f64>().unwrap(), value, "{key}");
+    }
+    // Each range: a value just outside is refused, naming the field.
+    use hemopt_core::control::SwitchController;
+    let mut bad = s;
+    bad.open_below_rpm = 2.0e4 + 1.0;
+    assert_eq!(
+        SwitchController::<f32>::new(&bad).unwrap_err().field,
+        "switch.open_below_rpm"
+    );
+    let mut bad = s;
+    bad.period_s = 0.99e-5;
+    assert_eq!(
+        SwitchController::<f32>::new(&bad).unwrap_err().field,
+        "switch.period_s"
+    );
+}
