@@ -9,6 +9,8 @@
 //! - `integrators`: instructions per step of the candidate integrators;
 //! - `switch-control`: the switchable mount's valve controller in `f32` over a
 //!   drive-away trace ([`switching`]);
+//! - `switch-loop`: the same controller in lock step with a plant on the host,
+//!   speed and acceleration in and the command out each period over semihosting;
 //! - `defmt-smoke`: the core's `defmt` derives, linked.
 //!
 //! Each prints machine-readable `key=value` lines over semihosting and leaves

@@ -11,7 +11,9 @@
 //! across the switching band (13–14 s) and quiet idle to the end (15 s).
 //!
 //! The module compiles on every target; the host test reruns [`replay`] in `f32`
-//! and `f64` against the firmware's output.
+//! and `f64` against the firmware's output, and runs [`plant_loop`], model No. 3 on
+//! the switchable mount in a drive-away, with the controller on the host or on the
+//! firmware in lock step (`switch-loop`).
 
 use hemopt_core::control::{Schedule, SwitchController};
 use hemopt_core::{ParamError, Real};
@@ -81,27 +83,14 @@ impl Commands {
 /// The commands `decide` writes over the trace, period by period.
 #[inline(always)]
 fn record(mut decide: impl FnMut(f32, f32) -> bool) -> Commands {
-    let mut out = Commands {
-        changes: [(0, false); CHANGES_CAPACITY],
-        len: 0,
-        seen: 0,
-        open_periods: 0,
-    };
-    let mut last = false;
-    for k in 0..TRACE_PERIODS {
+    let r = record_periods(TRACE_PERIODS, |k| {
         let (n, a) = sample(k);
-        let open = decide(n, a);
-        if open != last {
-            if let Some(slot) = out.changes.get_mut(out.len) {
-                *slot = (k, open);
-                out.len += 1;
-            }
-            out.seen += 1;
-            last = open;
-        }
-        out.open_periods += u32::from(open);
+        Ok::<bool, core::convert::Infallible>(decide(n, a))
+    });
+    match r {
+        Ok(c) => c,
+        Err(never) => match never {},
     }
-    out
 }
 
 /// Run the controller of [`SCHEDULE`] in precision `R` over the trace, its
@@ -116,4 +105,111 @@ pub fn replay<R: Real>(to_r: impl Fn(f32) -> R) -> Result<Commands, ParamError> 
 /// what the firmware subtracts to count the controller's step alone.
 pub fn trace_only() -> Commands {
     record(|n, a| core::hint::black_box(n) > core::hint::black_box(a) * 4000.0)
+}
+
+/// Control periods of the lock-step drive-away (10 ms each: 3 s).
+pub const LOOP_PERIODS: u32 = 300;
+/// Plant samples per control period (0.5 ms each).
+pub const LOOP_SAMPLES: u32 = 20;
+/// Plant steps per sample: 25 steps of 20 µs, the mount loop's step.
+pub const LOOP_STEPS_PER_SAMPLE: u32 = 25;
+
+/// The lock-step drive-away's plant: model No. 3 on the switchable mount (the
+/// core's baseline mount and second track, the firmware's mass and forcing), idle
+/// at 800 rpm for 1 s (0.1 s fade-in), then to 2000 rpm in 2 s.
+pub fn drive_away_plant() -> Result<hemopt_core::single::SwitchableSingle<f64>, ParamError> {
+    use hemopt_core::excitation::SpeedProfile;
+    use hemopt_core::hem::{HemParams, HemRaw, Track, TrackRaw};
+    use hemopt_core::single::{SingleMount, SwitchableSingle};
+    let profile = SpeedProfile::run_up(800.0, 2000.0, 1.0, 2.0)?.with_fade_in(0.1)?;
+    let single = SingleMount::new(
+        HemParams::new(HemRaw::baseline())?,
+        crate::setup::MASS_KG,
+        crate::setup::forcing(),
+        profile,
+    )?;
+    Ok(SwitchableSingle::new(
+        single,
+        Track::new(TrackRaw::baseline())?,
+    ))
+}
+
+/// What a lock-step run gives: the commands and, per control period, the largest
+/// transmitted force in magnitude (N).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoopRun {
+    /// The commands, as [`Commands`].
+    pub commands: Commands,
+    /// `max |F_T|` over each period's samples (N).
+    pub peak_force: [f64; LOOP_PERIODS as usize],
+}
+
+/// Run [`drive_away_plant`] with the controller `decide`: at each period `k` it
+/// gets the engine speed (rpm) and the body's vertical acceleration (m/s²; model
+/// No. 3 has no body, so 0) as `f32` and answers whether the valve is open. The
+/// plant then runs the period at that command (f64, fixed Rosenbrock 2(3)).
+pub fn plant_loop(
+    mut decide: impl FnMut(u32, f32, f32) -> bool,
+) -> Result<LoopRun, crate::setup::CaseError> {
+    use hemopt_core::objective::Model;
+    use hemopt_core::ode::Integrator;
+    use hemopt_core::single::{switchable_ecu_integrator, SWITCHABLE_STATES};
+    let plant = drive_away_plant()?;
+    let h = 0.01 / f64::from(LOOP_SAMPLES * LOOP_STEPS_PER_SAMPLE);
+    let mut integ = switchable_ecu_integrator(h);
+    let (mut t, mut y) = (0.0, [0.0; SWITCHABLE_STATES]);
+    let mut peak_force = [0.0; LOOP_PERIODS as usize];
+    let mut last = false;
+    let commands = record_periods(LOOP_PERIODS, |period| {
+        let t0 = f64::from(period) * 0.01;
+        let rpm = plant.single().profile().rpm(t0) as f32;
+        let open = decide(period, rpm, 0.0);
+        if open != last {
+            integ.restart();
+            last = open;
+        }
+        let m = plant.with_command(if open { 1.0 } else { 0.0 });
+        let mut peak = 0.0f64;
+        for s in 1..=LOOP_SAMPLES {
+            let t_s = t0 + f64::from(s) * 0.01 / f64::from(LOOP_SAMPLES);
+            integ.advance(&m, &mut t, &mut y, t_s)?;
+            peak = peak.max(m.output(t, &y).abs());
+        }
+        if let Some(p) = peak_force.get_mut(period as usize) {
+            *p = peak;
+        }
+        Ok::<bool, hemopt_core::OdeError>(open)
+    })?;
+    Ok(LoopRun {
+        commands,
+        peak_force,
+    })
+}
+
+/// The commands `decide` writes over `periods` periods (a decision may fail).
+#[inline(always)]
+fn record_periods<E>(
+    periods: u32,
+    mut decide: impl FnMut(u32) -> Result<bool, E>,
+) -> Result<Commands, E> {
+    let mut out = Commands {
+        changes: [(0, false); CHANGES_CAPACITY],
+        len: 0,
+        seen: 0,
+        open_periods: 0,
+    };
+    let mut last = false;
+    for k in 0..periods {
+        let open = decide(k)?;
+        if open != last {
+            if let Some(slot) = out.changes.get_mut(out.len) {
+                *slot = (k, open);
+                out.len += 1;
+            }
+            out.seen += 1;
+            last = open;
+        }
+        out.open_periods += u32::from(open);
+    }
+    Ok(out)
 }

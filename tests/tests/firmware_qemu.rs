@@ -14,7 +14,10 @@
 //!   both judged by the `f64` reference;
 //! - the valve controller on board writes the host's commands over the same
 //!   drive-away trace, the host's `f32` and `f64` controllers alike, at the
-//!   periods where the trace crosses the switching band's edges;
+//!   periods where the trace crosses the switching band's edges; in lock step
+//!   with model No. 3 on the switchable mount as the host's plant (`switch-loop`,
+//!   over named pipes and semihosting), its commands and the plant's forces equal
+//!   the host-only loop's bit for bit;
 //! - every budget of `firmware-sim/budgets.toml`.
 //!
 //! A missing QEMU or thumb target is installed (`apt-get`, `rustup`); if that fails
@@ -165,15 +168,26 @@ fn parse_real(item: &str) -> f32 {
 }
 
 fn run(elf: &Path) -> Run {
-    let out = Command::new("timeout")
-        .arg("120")
+    parse_run(
+        elf,
+        run_qemu(elf).output().expect("cannot run qemu-system-arm"),
+    )
+}
+
+/// QEMU on `elf`, under a two-minute timeout, ready to run.
+fn run_qemu(elf: &Path) -> Command {
+    let mut cmd = Command::new("timeout");
+    cmd.arg("120")
         .arg("qemu-system-arm")
         .args(["-machine", "mps2-an386", "-cpu", "cortex-m4", "-nographic"])
         .args(["-semihosting-config", "enable=on,target=native"])
         .args(["-icount", "shift=0", "-kernel"])
-        .arg(elf)
-        .output()
-        .expect("cannot run qemu-system-arm");
+        .arg(elf);
+    cmd
+}
+
+/// A finished program's output lines, its exit status and `status=ok` checked.
+fn parse_run(elf: &Path, out: std::process::Output) -> Run {
     let text = String::from_utf8_lossy(&out.stdout).to_string();
     assert!(
         out.status.success(),
@@ -202,6 +216,8 @@ struct Firmware {
     tuning: Run,
     integrators: Run,
     switch_control: Run,
+    /// `switch-loop` in lock step with the host's plant, and what it printed.
+    switch_loop: (switching::LoopRun, Run),
 }
 
 fn firmware() -> &'static Firmware {
@@ -214,6 +230,7 @@ fn firmware() -> &'static Firmware {
             tuning: run(&dir.join("tuning")),
             integrators: run(&dir.join("integrators")),
             switch_control: run(&dir.join("switch-control")),
+            switch_loop: switch_loop_on_board(&dir.join("switch-loop")),
             dir,
         }
     })
@@ -614,6 +631,118 @@ fn the_valve_controller_on_board_writes_the_host_s_commands() {
     );
 }
 
+/// Run `switch-loop` in lock step with the host's plant: two named pipes in a
+/// fresh directory, QEMU started in it, the plant loop writing speed and
+/// acceleration and reading the command each period. Returns the loop and the
+/// firmware's output.
+fn switch_loop_on_board(elf: &Path) -> (switching::LoopRun, Run) {
+    use std::io::{Read, Write};
+    let dir = std::env::temp_dir().join(format!("hemopt-switch-loop-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let (to_fw, from_fw) = (dir.join("plant.out"), dir.join("plant.in"));
+    for p in [&to_fw, &from_fw] {
+        let st = Command::new("mkfifo").arg(p).status().expect("mkfifo");
+        assert!(st.success(), "mkfifo {}", p.display());
+    }
+    let child = run_qemu(elf)
+        .current_dir(&dir)
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .expect("cannot run qemu-system-arm");
+    // Should QEMU end before it opened the pipes, open the other ends here so
+    // that the opens below return (and the reads then fail) instead of blocking.
+    let watchdog = {
+        let (to_fw, from_fw) = (to_fw.clone(), from_fw.clone());
+        std::thread::spawn(move || {
+            use std::os::unix::fs::OpenOptionsExt;
+            let out = child.wait_with_output().expect("qemu-system-arm");
+            const O_NONBLOCK: i32 = 0o4000;
+            let _a = std::fs::OpenOptions::new()
+                .read(true)
+                .custom_flags(O_NONBLOCK)
+                .open(&to_fw);
+            let _b = std::fs::OpenOptions::new()
+                .write(true)
+                .custom_flags(O_NONBLOCK)
+                .open(&from_fw);
+            out
+        })
+    };
+    let mut tx = std::fs::OpenOptions::new()
+        .write(true)
+        .open(&to_fw)
+        .unwrap();
+    let mut rx = std::fs::File::open(&from_fw).unwrap();
+    tx.write_all(&switching::LOOP_PERIODS.to_le_bytes())
+        .unwrap();
+    let run = switching::plant_loop(|k, rpm, accel| {
+        let mut msg = [0u8; 8];
+        msg[..4].copy_from_slice(&rpm.to_le_bytes());
+        msg[4..].copy_from_slice(&accel.to_le_bytes());
+        tx.write_all(&msg)
+            .unwrap_or_else(|e| panic!("period {k}: cannot write to the firmware: {e}"));
+        let mut c = [0u8; 1];
+        rx.read_exact(&mut c)
+            .unwrap_or_else(|e| panic!("period {k}: no command from the firmware: {e}"));
+        c[0] == 1
+    })
+    .unwrap();
+    drop((tx, rx));
+    let out = watchdog.join().expect("watchdog");
+    let _ = std::fs::remove_dir_all(&dir);
+    (run, parse_run(elf, out))
+}
+
+#[test]
+fn the_valve_controller_in_lock_step_with_the_host_plant_equals_the_host_only_loop() {
+    use hemopt_core::control::SwitchController;
+    let (on_board, printed) = &firmware().switch_loop;
+    let mut ctl = SwitchController::<f32>::new(&switching::SCHEDULE).unwrap();
+    let host = switching::plant_loop(|_, rpm, accel| ctl.step(rpm, accel) == 1.0).unwrap();
+    assert_eq!(on_board.commands, host.commands, "commands");
+    for (k, (a, b)) in on_board
+        .peak_force
+        .iter()
+        .zip(host.peak_force.iter())
+        .enumerate()
+    {
+        assert_eq!(
+            a.to_bits(),
+            b.to_bits(),
+            "period {k}: peak force {a} vs {b}"
+        );
+    }
+    assert_eq!(
+        parse_changes(printed.get("loop.changes")),
+        host.commands.kept(),
+        "what the firmware says it wrote"
+    );
+    assert_eq!(
+        printed.int("loop.periods"),
+        u64::from(switching::LOOP_PERIODS)
+    );
+    // Opened at idle, closed at the first period at or above 1000 rpm:
+    // 800 + 600 (t − 1) ≥ 1000 from t = 1.34 s.
+    assert_eq!(host.commands.kept(), [(0, true), (134, false)]);
+    let sealed = switching::plant_loop(|_, _, _| false).unwrap();
+    let peak = |r: &switching::LoopRun, from: usize| {
+        r.peak_force[from..].iter().copied().fold(0.0f64, f64::max)
+    };
+    let idle =
+        |r: &switching::LoopRun| r.peak_force[50..100].iter().copied().fold(0.0f64, f64::max);
+    println!(
+        "lock step: commands {:?}; peak |F_T| over 1–3 s {:.1} N switched, {:.1} N sealed; \
+         over 0.5–1 s (idle) {:.1} N switched, {:.1} N sealed; stack {} B",
+        host.commands.kept(),
+        peak(&host, 100),
+        peak(&sealed, 100),
+        idle(&host),
+        idle(&sealed),
+        printed.int("stack.high_water")
+    );
+}
+
 // ---------------------------------------------------------------------------------
 // Budgets
 // ---------------------------------------------------------------------------------
@@ -653,6 +782,7 @@ fn firmware_stays_within_its_budgets() {
         ("tuning", &fw.tuning),
         ("integrators", &fw.integrators),
         ("switch-control", &fw.switch_control),
+        ("switch-loop", &fw.switch_loop.1),
     ] {
         let sizes = section_sizes(&fw.dir.join(program));
         let size = |s: &str| sizes.get(s).copied().unwrap_or(0);
