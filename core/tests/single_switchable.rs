@@ -241,12 +241,25 @@ fn the_parameter_table_of_the_docs_is_the_code_s() {
         "/../docs/parameters.md"
     ))
     .expect("docs/parameters.md");
-    let rows: Vec<Vec<&str>> = text
+    let track_rows = text
         .lines()
-        .filter(|l| l.starts_with("| `switch."))
-        .map(|l| l.trim_matches('|').split('|').map(str::trim).collect())
+        .filter(|l| {
+            TRACK_PARAMETERS
+                .iter()
+                .any(|p| l.starts_with(&format!("| `{}` ", p.path)))
+        })
+        .count();
+    assert_eq!(track_rows, TRACK_PARAMETERS.len(), "one row per parameter");
+    let rows: Vec<Vec<&str>> = TRACK_PARAMETERS
+        .iter()
+        .map(|p| {
+            let line = text
+                .lines()
+                .find(|l| l.starts_with(&format!("| `{}` ", p.path)))
+                .unwrap_or_else(|| panic!("no row for {}", p.path));
+            line.trim_matches('|').split('|').map(str::trim).collect()
+        })
         .collect();
-    assert_eq!(rows.len(), TRACK_PARAMETERS.len(), "one row per parameter");
     for (p, row) in TRACK_PARAMETERS.iter().zip(&rows) {
         assert_eq!(row[0], format!("`{}`", p.path));
         assert_eq!(row[1], p.symbol, "{}", p.path);
