@@ -17,9 +17,10 @@
 //! at rtol = atol_frac = 1e-9; the bias is `J(settle)/J(settle + 50 rev) − 1`.
 //!
 //! `cargo run --release -p hemopt --example error_scan -- [N] [--models 3,2,1]
-//! [--seed S] [--transient M]` (default N = 100, seed 24). Designs run in
+//! [--seed S] [--transient M] [--csv FILE]` (default N = 100, seed 24; `--csv`
+//! appends each design's objectives to FILE). Designs run in
 //! parallel over rayon's pool (`RAYON_NUM_THREADS`); the whole scan at N = 100
-//! costs about 20 CPU-minutes. The tables of `docs/performance.md` ("The
+//! costs about 16 CPU-minutes (967 s on this machine). The tables of `docs/performance.md` ("The
 //! objective's error over the design box") come from it.
 
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // examples fail loudly
@@ -81,15 +82,16 @@ const TIGHTER: Setting = Setting::new(Method::Rodas4, 1e-10, 1e-10, 5e-4);
 /// The candidates, the former default (Ros23, 1e-4, 10 ms) first. The absolute
 /// tolerance governs the error here (a pilot on two designs: rtol 3e-5 with
 /// atol_frac 1e-4 errs like the former default, rtol 1e-4 with atol_frac 3e-5
-/// like 3e-5 on both, at less cost), so the candidates vary it at rtol 1e-4, with
-/// one looser rtol, and Rodas4 where its error on the baseline is of the same
-/// order (rtol = atol_frac = 1e-5).
-const CANDIDATES: [Setting; 5] = [
+/// like 3e-5 on both, at less cost), so the candidates tighten it at rtol 1e-4,
+/// with one looser rtol; Rodas4 at a tolerance where its worst error over the
+/// box is of the same order as the tightest of them.
+const CANDIDATES: [Setting; 6] = [
     Setting::new(Method::Rosenbrock23, 1e-4, 1e-4, 1e-2),
     Setting::new(Method::Rosenbrock23, 1e-4, 5e-5, 1e-2),
     Setting::new(Method::Rosenbrock23, 1e-4, 3e-5, 1e-2),
     Setting::new(Method::Rosenbrock23, 3e-4, 3e-5, 1e-2),
-    Setting::new(Method::Rodas4, 1e-5, 1e-5, 1e-2),
+    Setting::new(Method::Rosenbrock23, 1e-4, 2e-5, 1e-2),
+    Setting::new(Method::Rodas4, 3e-6, 3e-6, 1e-2),
 ];
 
 /// One evaluation: objective, right-hand sides, steps, CPU seconds of this thread.
@@ -140,8 +142,9 @@ fn fmt_ratios(r: &[f64]) -> String {
     v.join(",")
 }
 
-/// The error scan of one model.
-fn scan(base: &Config, kind: ModelKind, designs: &[Vec<f64>]) {
+/// The error scan of one model; with `csv`, each design's objectives are
+/// appended to it (model, design, ratios, reference, check, each setting).
+fn scan(base: &Config, kind: ModelKind, designs: &[Vec<f64>], csv: Option<&str>) {
     let reference = REFERENCE.config(base);
     let tighter = TIGHTER.config(base);
     let configs: Vec<Config> = CANDIDATES.iter().map(|s| s.config(base)).collect();
@@ -159,6 +162,34 @@ fn scan(base: &Config, kind: ModelKind, designs: &[Vec<f64>]) {
         })
         .collect();
 
+    if let Some(path) = csv {
+        use std::io::Write;
+        let mut f = std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(path)
+            .unwrap();
+        for (i, (r, c, runs)) in rows.iter().enumerate() {
+            let mut line = format!(
+                "{},{i},{},{:.12e},{}",
+                kind.number(),
+                designs[i]
+                    .iter()
+                    .map(|x| format!("{x:.6}"))
+                    .collect::<Vec<_>>()
+                    .join(","),
+                r.objective,
+                c.map_or(String::new(), |c| format!("{:.12e}", c.objective))
+            );
+            for run in runs {
+                match run {
+                    Ok(x) => line += &format!(",{:.12e}", x.objective),
+                    Err(_) => line += ",",
+                }
+            }
+            writeln!(f, "{line}").unwrap();
+        }
+    }
     let ref_err = rows
         .iter()
         .filter_map(|(r, c, _)| c.map(|c| ((r.objective - c.objective) / c.objective).abs()))
@@ -274,6 +305,7 @@ fn main() {
     let mut seed = 24u64;
     let mut transient_designs: Option<usize> = None;
     let mut numbers = vec![3u8, 2, 1];
+    let mut csv: Option<String> = None;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
@@ -285,6 +317,7 @@ fn main() {
                         .expect("--transient M"),
                 )
             }
+            "--csv" => csv = Some(args.next().expect("--csv FILE")),
             "--models" => {
                 numbers = args
                     .next()
@@ -316,7 +349,7 @@ fn main() {
             let d = designs(&base, n, seed);
             println!("{n} designs uniform in the box of [design], seed {seed}.");
             for kind in kinds {
-                scan(&base, kind, &d);
+                scan(&base, kind, &d, csv.as_deref());
             }
         }
     }

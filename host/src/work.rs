@@ -11,10 +11,12 @@
 //! - `1 / h_max` (the adaptive methods step past the samples, with dense
 //!   output) or, for RK4, `1 / rk4_step_s` and the sample rate (each sample
 //!   ends a step),
-//! - the rate the tolerance asks for: a rate measured at `rtol = 1e-4` at the
-//!   engine speed driving the model (a table over speed) or, when larger, the
-//!   road's under it, scaled by `(1e-4 / rtol)^(1/3)` (the error estimate of the
-//!   Rosenbrock methods is of order 3); for the explicit Dormand–Prince, the
+//! - the rate the tolerance asks for: a rate measured at the default tolerances
+//!   (`rtol = 1e-4`, `atol_frac = 2e-5`) at the engine speed driving the model (a
+//!   table over speed) or, when larger, the road's under it, scaled by
+//!   `((1e-4 + 25·2e-5) / (rtol + 25·atol_frac))^(1/3)` (the error estimate of
+//!   the Rosenbrock methods is of order 3; the weight 25 of `atol_frac` fitted
+//!   to the step counts of the error scan); for the explicit Dormand–Prince, the
 //!   stability limit of the stiff fluid states.
 //!
 //! The runs of the studies and searches (`studies.rs`) are the plans' own
@@ -124,20 +126,31 @@ pub(crate) fn cpu_time(s: f64) -> String {
 pub const RATE_RPM: [f64; 6] = [500.0, 1000.0, 2000.0, 3000.0, 4000.0, 6000.0];
 
 /// Integrator steps per simulated second of each model, Rosenbrock 2(3) at
-/// `rtol = atol_frac = 1e-4`, with eq. (11) driving the engine at each speed of
+/// [`RATE_RTOL`] and [`RATE_ATOL_FRAC`], with eq. (11) driving the engine at each speed of
 /// [`RATE_RPM`]: the mean over the baseline and four corners of the design box.
 /// Measured on the reference machine
 /// (`cargo run --release -p hemopt --example work_calibration`,
 /// `docs/performance.md`), models No. 1, 2, 3.
 const ROSENBROCK_RATE: [[f64; 6]; 3] = [
-    [940.0, 3_880.0, 9_760.0, 8_790.0, 9_530.0, 12_910.0],
-    [1_280.0, 4_510.0, 10_140.0, 9_370.0, 10_010.0, 13_500.0],
-    [520.0, 2_340.0, 7_620.0, 6_540.0, 9_120.0, 13_510.0],
+    [1_520.0, 7_090.0, 15_180.0, 14_110.0, 15_060.0, 18_790.0],
+    [2_190.0, 8_130.0, 15_610.0, 14_690.0, 15_950.0, 19_720.0],
+    [800.0, 4_470.0, 11_520.0, 11_180.0, 15_090.0, 20_020.0],
 ];
 
 /// Steps per simulated second with the road under model No. 1 (models No. 2
 /// and No. 3 on its body) and the engine off, measured as [`ROSENBROCK_RATE`].
-const ROAD_RATE: [f64; 3] = [1_010.0, 1_240.0, 810.0];
+const ROAD_RATE: [f64; 3] = [1_650.0, 2_070.0, 1_240.0];
+
+/// The tolerances at which [`ROSENBROCK_RATE`] and [`ROAD_RATE`] were measured:
+/// the defaults of `[integrator]`.
+const RATE_RTOL: f64 = 1e-4;
+const RATE_ATOL_FRAC: f64 = 2e-5;
+
+/// The weight of `atol_frac` against `rtol` in the step rate: the steps of
+/// Rosenbrock 2(3) over the run-up go as `(rtol + 25·atol_frac)^(−1/3)` within
+/// 6 % for every setting of the error scan (`examples/error_scan.rs`: rtol 1e-4
+/// and 3e-4, atol_frac 1e-4 to 2e-5, 100 designs per model; docs/performance.md).
+const ATOL_WEIGHT: f64 = 25.0;
 
 /// The rate of the table at `rpm`: linear between its speeds, the first below
 /// them, proportional to the speed above them.
@@ -176,7 +189,7 @@ const DOPRI_RATE: [f64; 3] = [133_000.0, 154_000.0, 63_000.0];
 /// Dormand–Prince 5(4) from the work-precision tables (2.35 s over 725 810
 /// steps, …) and RK4 at 0.6 of it (four stages against six).
 const STEP_COST: [[f64; 3]; 3] = [
-    [6.1e-6, 4.3e-6, 1.3e-6],
+    [5.7e-6, 4.0e-6, 1.16e-6],
     [3.2e-6, 2.1e-6, 0.78e-6],
     [1.9e-6, 1.3e-6, 0.47e-6],
 ];
@@ -219,9 +232,12 @@ pub fn run_steps(cfg: &Config, kind: ModelKind, scenario: &Scenario) -> (f64, St
         .copied()
         .unwrap_or([f64::INFINITY; 6]);
     let road = ROAD_RATE.get(k).copied().unwrap_or(f64::INFINITY);
-    // The error is weighed against atol + rtol·|y|: the looser of the two sets
-    // the step (the error estimate of both Rosenbrock methods is of order 3).
-    let tol_scale = (1e-4 / ic.rtol.max(ic.atol_frac)).powf(1.0 / 3.0);
+    // The error is weighed against atol + rtol·|y|, the error estimate of both
+    // Rosenbrock methods is of order 3: the rate scales with the cube root of
+    // the combined tolerance (ATOL_WEIGHT).
+    let tol_scale = ((RATE_RTOL + ATOL_WEIGHT * RATE_ATOL_FRAC)
+        / (ic.rtol + ATOL_WEIGHT * ic.atol_frac))
+        .powf(1.0 / 3.0);
     let on_road = scenario.road().is_some();
     let h_rate = 1.0 / ic.h_max_s;
     let dt = t_end / PIECES as f64;

@@ -55,8 +55,10 @@ pub struct RunUpConfig {
     /// End speed (rpm).
     pub rpm_end: f64,
     /// Time at the start speed before the ramp, excluded from the average (s). The
-    /// default, 0.5 s plus 16 revolutions at 1000 rpm, lets the start transient
-    /// decay (docs/model.md) and starts the ramp at the crank angle of 0.5 s.
+    /// default, 0.5 s plus 16 revolutions at 1000 rpm, starts the ramp at the crank
+    /// angle of 0.5 s; what is left of the start transient there biases the
+    /// objective by 1e-5 to 1e-4 near the baseline and by up to ~2 % on part of the
+    /// design box (measured per model in docs/model.md §2).
     pub t_settle_s: f64,
     /// Ramp duration (s).
     pub t_ramp_s: f64,
@@ -150,17 +152,26 @@ pub enum Method {
     Rk4,
 }
 
-/// Integrator settings.
+/// Integrator settings. The defaults hold the run-up objective's error within
+/// 1e-3 of a tight reference over the whole design box at the least cost
+/// (`cargo run --release -p hemopt --example error_scan`, `docs/performance.md`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct IntegratorConfig {
-    /// Method.
+    /// Method. Default Rosenbrock 2(3): over the design box it is cheaper than
+    /// Rodas4 at the same worst objective error (the decoupler's end stop keeps
+    /// both near order one).
     pub method: Method,
-    /// Relative tolerance (adaptive methods).
+    /// Relative tolerance (adaptive methods). Default 1e-4: the objective's
+    /// error is set mostly by the absolute tolerance; 3e-4 (at atol_frac 3e-5)
+    /// raises the worst error over the box above 1e-3.
     pub rtol: f64,
     /// Absolute tolerances as a fraction of each state's scale for a 1 mm stroke.
+    /// Default 2e-5: 1e-4, 5e-5 and 3e-5 leave objective errors above 1e-3 on
+    /// part of the design box (up to 2.4e-3, 1.7e-3 and 1.3e-3 in model No. 2).
     pub atol_frac: f64,
-    /// Largest step (s).
+    /// Largest step (s). Default 10 ms: the step is set by the error control
+    /// (dense output gives the samples), not by a cap.
     pub h_max_s: f64,
     /// RK4 step (s).
     pub rk4_step_s: f64,
@@ -171,7 +182,7 @@ impl Default for IntegratorConfig {
         IntegratorConfig {
             method: Method::Rosenbrock23,
             rtol: 1e-4,
-            atol_frac: 1e-4,
+            atol_frac: 2e-5,
             h_max_s: 1e-2,
             rk4_step_s: 2e-7,
         }
