@@ -73,6 +73,11 @@ fn steps(readme: &str) -> Vec<Step> {
     steps
 }
 
+/// How many characters `a` and `b` share at their start.
+fn common_prefix(a: &str, b: &str) -> usize {
+    a.chars().zip(b.chars()).take_while(|(x, y)| x == y).count()
+}
+
 /// A line with every run of digits as `#`: what stays when the numbers change.
 fn skeleton(line: &str) -> String {
     let mut out = String::new();
@@ -116,11 +121,18 @@ fn missing(shown: &[(usize, String)], printed: &str) -> Vec<(usize, String, Opti
         match rest.clone().position(|p| comparable(p) == want) {
             Some(k) => at += k + 1,
             None => {
+                // Of the printed lines with its words, the one that starts most
+                // like it (a table's row by its first column).
                 let like = rest
                     .clone()
-                    .position(|p| skeleton(p) == skeleton(line))
-                    .map(|k| printed[at + k].trim_end().to_string());
-                out.push((*n, want, like));
+                    .enumerate()
+                    .filter(|(_, p)| skeleton(p) == skeleton(line))
+                    .max_by_key(|(k, p)| (common_prefix(p, line), std::cmp::Reverse(*k)))
+                    .map(|(k, _)| at + k);
+                if let Some(k) = like {
+                    at = k + 1;
+                }
+                out.push((*n, want, like.map(|k| printed[k].trim_end().to_string())));
             }
         }
     }
