@@ -21,6 +21,10 @@
 //!   crank angle, speed rate, fade-in);
 //! - [`ode`]: RK4, Dormand–Prince 5(4) and one Rosenbrock engine (Ros23, Rodas4 with
 //!   dense output) over a linear-solve trait, with shared step control;
+//! - [`periodic`]: the periodic steady state of a system forced with a period,
+//!   by Newton's method on the period map with the monodromy matrix from the
+//!   variational equations, its Floquet multipliers, and a typed answer
+//!   (period doubling, beating, saddle, subharmonic) when there is none;
 //! - [`single`]: model No. 3, a mass on one mount, eq. (10), on a still or a moving
 //!   base, its structured solve (the mount's block and the complement of the two
 //!   mechanical states) and the ECU integrator; the same model on the switchable
@@ -49,6 +53,7 @@ pub mod hem;
 pub mod linalg;
 pub mod objective;
 pub mod ode;
+pub mod periodic;
 pub mod real;
 pub mod single;
 pub mod system;

@@ -328,24 +328,30 @@ pub fn runs(cfg: &Config, kind: ModelKind, runs: &[(&Scenario, f64)]) -> Work {
         .unwrap_or_else(Work::none)
 }
 
-/// Measured cost of one dynamic-stiffness cycle (64 samples, Rosenbrock 2(3)
-/// at rtol 1e-6 on the mount alone): CPU seconds (`dynstiff --amplitude-mm 1`,
-/// 715 cycles in 4.2 s).
-const DYNSTIFF_CYCLE_COST: f64 = 6e-3;
+/// Measured cost of one period of the mount on the shaker (CPU seconds): a
+/// period with the monodromy matrix included, the dearest kind (Rodas4 at
+/// rtol 1e-5; `dynstiff --amplitude-mm 1 --points 60`, docs/performance.md).
+const DYNSTIFF_PERIOD_COST: f64 = 4e-3;
+
+/// The most periods one point's search integrates: two Newton searches and
+/// the evidence between them (`hemopt_core::periodic::Shooting`).
+fn dynstiff_periods(s: &crate::dynstiff::DynStiffSettings) -> f64 {
+    2.0 * f64::from(s.max_periods) + 24.0
+}
 
 /// A dynamic-stiffness sweep of `points` frequencies, each at most
-/// `max_cycles` cycles.
+/// [`dynstiff_periods`] periods.
 pub fn dynstiff(points: u64, s: &crate::dynstiff::DynStiffSettings) -> Work {
-    let cycles = points as f64 * s.max_cycles as f64;
+    let cycles = points as f64 * dynstiff_periods(s);
     Work {
         steps: cycles,
-        cpu_seconds: cycles * DYNSTIFF_CYCLE_COST,
+        cpu_seconds: cycles * DYNSTIFF_PERIOD_COST,
         what: format!(
-            "{} frequencies of up to {} cycles each; lower --points",
+            "{} frequencies of up to {} periods each; lower --points",
             int(points as f64),
-            s.max_cycles
+            int(dynstiff_periods(s))
         ),
-        unit: "mount cycles",
+        unit: "mount periods",
     }
 }
 
@@ -356,16 +362,21 @@ fn dts_evaluation_cost(dim: usize) -> f64 {
     1.1e-7 * (1.0 + dim as f64)
 }
 
-/// Cycles of one point of a fit's evaluation after the first: it starts from
-/// the periodic state of nearly the same mount (measured: 4.8 CPU-ms per point
-/// and evaluation on average, `docs/fit.md`, less than one cycle of
-/// [`DYNSTIFF_CYCLE_COST`]; 8 leaves room).
-const FIT_WARM_CYCLES: f64 = 8.0;
+/// Periods of one point of a fit's evaluation after the first: it starts
+/// from the orbit of nearly the same mount (measured: 2 to 3 periods).
+const FIT_WARM_PERIODS: f64 = 6.0;
+
+/// Periods' worth of work of one point's sensitivities to `n` parameters: one
+/// period with `7 + n` variational columns (measured: TODO).
+fn fit_sensitivity_periods(n: f64) -> f64 {
+    4.0 + 2.0 * n
+}
 
 /// A fit of `parameters` to `points` measured points from `starts` starts of
 /// at most `iterations` Jacobians each: every start's first evaluation from
-/// rest (each point up to its cycle limit), then `parameters + 1`
-/// evaluations per iteration, each point from the last periodic state.
+/// the linear response (each point up to its period limit), then per
+/// iteration one Jacobian from the orbits' sensitivities and a few
+/// evaluations from the last orbits.
 pub fn fit(
     points: usize,
     parameters: usize,
@@ -374,12 +385,12 @@ pub fn fit(
     s: &crate::dynstiff::DynStiffSettings,
 ) -> Work {
     let (p, n) = (points as f64, parameters as f64);
-    let per_start =
-        p * s.max_cycles as f64 + (iterations as f64 * (n + 1.0) + n) * p * FIT_WARM_CYCLES;
+    let per_start = p * dynstiff_periods(s)
+        + iterations as f64 * p * (fit_sensitivity_periods(n) + 2.0 * FIT_WARM_PERIODS);
     let cycles = starts as f64 * per_start;
     Work {
         steps: cycles,
-        cpu_seconds: cycles * DYNSTIFF_CYCLE_COST,
+        cpu_seconds: cycles * DYNSTIFF_PERIOD_COST,
         what: format!(
             "{} starts of up to {} iterations over {} points for {} parameters; lower --starts, give fewer points or fewer --params",
             int(starts as f64),
@@ -387,7 +398,7 @@ pub fn fit(
             int(p),
             int(n)
         ),
-        unit: "mount cycles",
+        unit: "mount periods",
     }
 }
 

@@ -197,12 +197,9 @@ proptest! {
         let (f, amplitude_mm) = (log_f.exp(), log_a.exp());
         let hem = linear_locked();
         let settings = DynStiffSettings {
-            samples_per_cycle: 64,
-            steady_tol: 1e-9,
-            steady_cycles: 2,
-            max_cycles: 4000,
             rtol: 1e-10,
             atol_frac: 1e-11,
+            ..DynStiffSettings::default()
         };
         let p = measure(&hem, amplitude_mm * 1e-3, f, &settings).unwrap();
         prop_assert!(p.steady, "no steady state at {f} Hz");

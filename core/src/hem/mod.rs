@@ -18,13 +18,15 @@
 //! solved along its sparsity; `params.rs` the raw parameters, their baseline and
 //! their validation; `design.rs` the paper's design ratios; `shaker.rs` the mount on
 //! a test rig; `switchable/` the second, valve-switched inertia track and the
-//! border it adds to the block.
+//! border it adds to the block; `sensitivity.rs` the equations' partial
+//! derivatives in the parameters.
 
 use crate::real::Real;
 
 mod block;
 mod design;
 mod params;
+mod sensitivity;
 mod shaker;
 mod switchable;
 
@@ -37,7 +39,7 @@ pub use params::{
     hem_index, hem_parameter, Decoupler, HemParamSpec, HemRaw, HEM_PARAMETERS, HEM_VALUES,
     HEM_VALUE_NAMES,
 };
-pub use shaker::Shaker;
+pub use shaker::{Shaker, ShakerSolve};
 pub use switchable::{
     SwitchableBlock, Track, TrackBorder, TrackPartials, TrackRaw, Q_S, TRACK_PARAMETERS,
     TRACK_STATES, TRACK_STATE_NAMES, TRACK_VALUES, U_V, VALVE_OPENING_MIN,

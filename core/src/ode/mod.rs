@@ -20,10 +20,12 @@
 
 mod control;
 mod dopri5;
+pub(crate) mod hook;
 mod linsolve;
 mod rk4;
 mod rosenbrock;
 mod tableau;
+pub(crate) mod variational;
 
 pub use crate::system::System;
 pub use control::Tolerances;
@@ -32,6 +34,7 @@ pub use linsolve::{DenseLu, LinearSolve};
 pub use rk4::Rk4;
 pub use rosenbrock::{Rosenbrock, StepMode};
 pub use tableau::RosenbrockMethod;
+pub use variational::{ColumnForcing, Unforced};
 
 use crate::error::OdeError;
 use crate::real::Real;

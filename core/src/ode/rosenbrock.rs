@@ -17,6 +17,7 @@
 //!   linearly implicit W-method an ECU runs (order 2 for `Ros23` with any `W`).
 
 use super::control::{StepControl, Tolerances, Verdict};
+use super::hook::{AcceptedStep, StepHook};
 use super::linsolve::{DenseLu, LinearSolve};
 use super::tableau::{RosenbrockMethod, Tableau, MAX_STAGES};
 use super::{check_span, first_non_finite, fixed_substeps, is_positive, Integrator, Stats, Work};
@@ -134,6 +135,21 @@ impl<R: Real, const N: usize, L> Rosenbrock<R, N, L> {
     /// trajectory would reuse derivatives of the old input.
     pub fn restart(&mut self) {
         self.out = None;
+    }
+
+    /// Whether dense output is on.
+    pub(crate) fn dense_output(&self) -> bool {
+        self.dense
+    }
+
+    /// Dense output on or off between calls. Turned off while the integrator's
+    /// own trajectory is ahead of what it handed out (a dense step past the
+    /// last target), the next call restarts from the caller's values.
+    pub(crate) fn set_dense_output(&mut self, on: bool) {
+        if !on && self.out.is_some_and(|(t, _)| t != self.t) {
+            self.out = None;
+        }
+        self.dense = on && matches!(self.mode, StepMode::Adaptive(_));
     }
 
     /// The method.
@@ -323,54 +339,158 @@ impl<R: Real, const N: usize, L> Rosenbrock<R, N, L> {
         Ok(h)
     }
 
+    /// `f` and the Jacobian at the integrator's own point (`f` kept from the
+    /// last step when it has it).
+    fn start_step<S: System<R, N>>(&mut self, sys: &S) -> Result<[R; N], OdeError>
+    where
+        L: LinearSolve<R, N, S>,
+    {
+        let (t0, y0) = (self.t, self.y);
+        let dfdt = &mut self.work.dfdt;
+        match self.f0 {
+            Some(f) => {
+                self.solver.jacobian(sys, t0, &y0, dfdt)?;
+                Ok(f)
+            }
+            None => {
+                let mut f = [R::ZERO; N];
+                self.solver.rhs_and_jacobian(sys, t0, &y0, &mut f, dfdt)?;
+                self.stats.rhs_evals += 1;
+                Ok(f)
+            }
+        }
+    }
+
+    /// One step of exactly `h` from the integrator's own point, taken without
+    /// a test: a fixed step, or a step replayed from a recorded sequence. With
+    /// `check` all stages run and the step's weighted error norm is returned
+    /// (0 without).
+    fn take_step<S: System<R, N>, H: StepHook<R, N, S, L>>(
+        &mut self,
+        sys: &S,
+        h: R,
+        check: Option<&Tolerances<R, N>>,
+        f0: [R; N],
+        hook: &mut H,
+    ) -> Result<R, OdeError>
+    where
+        L: LinearSolve<R, N, S>,
+    {
+        let t0 = self.t;
+        self.factor(sys, t0, h)?;
+        let trial = run_stages(
+            &self.tab,
+            check,
+            t0,
+            &self.y,
+            sys,
+            &self.solver,
+            &f0,
+            h,
+            &mut self.work,
+            &mut self.stats,
+        );
+        let en = trial.en;
+        let y0 = self.y;
+        self.accept(trial, h, None)?;
+        let stages = if check.is_some() {
+            self.tab.stages
+        } else {
+            self.tab.main_stages
+        };
+        self.after(sys, hook, t0, h, &y0, stages)?;
+        Ok(en)
+    }
+
+    /// Restart the integrator's own trajectory at `(t, y)`.
+    pub(crate) fn restart_at<S: System<R, N>>(&mut self, t: R, y: &[R; N])
+    where
+        L: LinearSolve<R, N, S>,
+    {
+        self.t = t;
+        self.y = *y;
+        self.f0 = None;
+        self.last = None;
+        self.out = None;
+        <L as LinearSolve<R, N, S>>::restart(&mut self.solver);
+    }
+
+    /// One step from the integrator's own point (after
+    /// [`restart_at`](Self::restart_at) or an earlier replayed step) to `t_end`, accepted
+    /// whatever its error, handed to `hook`; returns the new point and, when
+    /// the integrator is error-controlled, the step's weighted error norm
+    /// (the controller would have accepted it at ≤ 1), else 0.
+    pub(crate) fn replay_step<S: System<R, N>, H: StepHook<R, N, S, L>>(
+        &mut self,
+        sys: &S,
+        t_end: R,
+        hook: &mut H,
+    ) -> Result<(R, [R; N], R), OdeError>
+    where
+        L: LinearSolve<R, N, S>,
+    {
+        let h = t_end - self.t;
+        if !is_positive(h) || !h.is_finite() {
+            return Err(OdeError::InvalidSpan);
+        }
+        let f0 = self.start_step(sys)?;
+        self.stats.jacobians += 1;
+        let check = match self.mode {
+            StepMode::Adaptive(tol) => Some(tol),
+            StepMode::Fixed(_) => None,
+        };
+        let en = self.take_step(sys, h, check.as_ref(), f0, hook)?;
+        self.t = t_end;
+        self.out = Some((self.t, self.y));
+        Ok((self.t, self.y, en))
+    }
+
+    /// Hand the step just accepted to `hook`.
+    #[inline(always)]
+    fn after<S: System<R, N>, H: StepHook<R, N, S, L>>(
+        &self,
+        sys: &S,
+        hook: &mut H,
+        t0: R,
+        h: R,
+        y0: &[R; N],
+        stages: usize,
+    ) -> Result<(), OdeError> {
+        hook.accepted(
+            sys,
+            &self.solver,
+            &AcceptedStep {
+                tab: &self.tab,
+                t0,
+                h,
+                y0,
+                y1: &self.y,
+                u: &self.work.u,
+                stages,
+            },
+        )
+    }
+
     /// One step from the integrator's `(t, y)`: a fixed step of `h_fixed`, or
     /// error-controlled trials (cut to land on `t_end` without dense output) until
     /// one is accepted.
-    fn step<S: System<R, N>>(
+    fn step<S: System<R, N>, H: StepHook<R, N, S, L>>(
         &mut self,
         sys: &S,
         t_end: R,
         h_fixed: R,
         attempts: &mut u64,
+        hook: &mut H,
     ) -> Result<(), OdeError>
     where
         L: LinearSolve<R, N, S>,
     {
         let t0 = self.t;
-        let f0 = match self.f0 {
-            Some(f) => {
-                self.solver
-                    .jacobian(sys, t0, &self.y, &mut self.work.dfdt)?;
-                f
-            }
-            None => {
-                let mut f = [R::ZERO; N];
-                self.solver
-                    .rhs_and_jacobian(sys, t0, &self.y, &mut f, &mut self.work.dfdt)?;
-                self.stats.rhs_evals += 1;
-                f
-            }
-        };
+        let f0 = self.start_step(sys)?;
         self.stats.jacobians += 1;
         let tol = match self.mode {
             StepMode::Adaptive(tol) => tol,
-            StepMode::Fixed(_) => {
-                self.factor(sys, t0, h_fixed)?;
-                let trial = run_stages(
-                    &self.tab,
-                    None,
-                    t0,
-                    &self.y,
-                    sys,
-                    &self.solver,
-                    &f0,
-                    h_fixed,
-                    &mut self.work,
-                    &mut self.stats,
-                );
-                self.accept(trial, h_fixed, None)?;
-                return Ok(());
-            }
+            StepMode::Fixed(_) => return self.take_step(sys, h_fixed, None, f0, hook).map(|_| ()),
         };
         if self.ctl.h <= R::ZERO {
             self.ctl.h = tol.initial_step(&self.y, &f0, R::max_of(t_end - t0, tol.h_min()));
@@ -409,8 +529,9 @@ impl<R: Real, const N: usize, L> Rosenbrock<R, N, L> {
             match self.ctl.judge(&tol, h, trial.en, landed) {
                 Verdict::Accept => {
                     let end = if landed { Some(t_end) } else { None };
+                    let y0 = self.y;
                     self.accept(trial, h, end)?;
-                    return Ok(());
+                    return self.after(sys, hook, t0, h, &y0, self.tab.stages);
                 }
                 Verdict::Reject => self.stats.rejected += 1,
                 v => {
@@ -434,6 +555,22 @@ where
         t: &mut R,
         y: &mut [R; N],
         t_end: R,
+    ) -> Result<(), OdeError>
+    where
+        L: LinearSolve<R, N, S>,
+    {
+        self.advance_hooked(sys, t, y, t_end, &mut ())
+    }
+
+    /// [`advance_with`](Self::advance_with), handing every accepted step to
+    /// `hook`.
+    pub(crate) fn advance_hooked<S: System<R, N>, H: StepHook<R, N, S, L>>(
+        &mut self,
+        sys: &S,
+        t: &mut R,
+        y: &mut [R; N],
+        t_end: R,
+        hook: &mut H,
     ) -> Result<(), OdeError>
     where
         L: LinearSolve<R, N, S>,
@@ -463,7 +600,7 @@ where
                     // on `t_end` exactly below.
                     let (n, h) = fixed_substeps(span, h);
                     for _ in 0..n {
-                        self.step(sys, t_end, h, &mut attempts)?;
+                        self.step(sys, t_end, h, &mut attempts, hook)?;
                     }
                 }
                 self.t = t_end;
@@ -471,7 +608,7 @@ where
             }
             StepMode::Adaptive(_) => {
                 while self.t < t_end {
-                    self.step(sys, t_end, R::ZERO, &mut attempts)?;
+                    self.step(sys, t_end, R::ZERO, &mut attempts, hook)?;
                 }
                 *y = match &self.last {
                     Some(last) if self.dense && self.t > t_end => self.interpolate(last, t_end),

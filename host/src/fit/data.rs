@@ -187,6 +187,24 @@ fn check_units(shown: &str, headers: &csv::StringRecord) -> Result<(), HemoptErr
     Ok(())
 }
 
+/// Refuse a header that is one column holding the others behind another
+/// separator (`frequency_hz;stiffness_n_per_m;…`, as spreadsheets with a
+/// decimal comma write them), naming the separator: read with commas, its
+/// columns would be refused one by one under a misleading name.
+fn check_separator(shown: &str, headers: &csv::StringRecord) -> Result<(), HemoptError> {
+    let (Some(only), 1) = (headers.get(0), headers.len()) else {
+        return Ok(());
+    };
+    for (sep, name) in [(';', "semicolons (;)"), ('\t', "tabs"), ('|', "bars (|)")] {
+        if only.contains(sep) {
+            return Err(input(format!(
+                "{shown} line 1: the columns are separated by {name}; hemopt reads comma-separated files (`,` between columns, `.` as the decimal point): save it as such"
+            )));
+        }
+    }
+    Ok(())
+}
+
 fn describe(q: Quantity) -> &'static str {
     match q {
         Quantity::Frequency => "frequency",
@@ -281,6 +299,7 @@ fn parse(
         .headers()
         .map_err(|e| input(format!("{shown}: {}", csv_text(&e))))?
         .clone();
+    check_separator(&shown, &headers)?;
     check_units(&shown, &headers)?;
     let column = |q: Quantity| -> Result<Located, HemoptError> {
         locate(&shown, &headers, q)?.ok_or_else(|| {

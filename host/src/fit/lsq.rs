@@ -7,24 +7,22 @@
 //! positivity and bounds hold by construction, and near the start `θ ≈ u`.
 //!
 //! Each evaluation is the mount on the shaker ([`crate::dynstiff::measure_from`])
-//! at every measured amplitude and frequency, in parallel. Every point starts
-//! from the periodic response of the last accepted parameters, so that a
-//! nearby parameter set reaches steady state in a few cycles. The Jacobian is
-//! a forward difference in `θ` from the same states.
+//! at every measured amplitude and frequency, in parallel: each point's
+//! periodic orbit found by shooting, starting from the orbit of the last
+//! accepted parameters (fewer periods; the orbit is the same from any start).
+//! The Jacobian comes from the parameter sensitivities of each orbit
+//! ([`super::sensitivity`]).
 
 use std::cell::{Cell, RefCell};
 
-use hemopt_core::hem::{HemParams, HemRaw, HEM_STATES};
+use hemopt_core::hem::{HemParams, HemRaw, Shaker};
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt, TerminationReason};
 use nalgebra::{DMatrix, DVector, Dyn, Owned};
 use rayon::prelude::*;
 
 use super::data::Measurement;
-use crate::dynstiff::{measure_from, CycleState, DynStiffPoint, DynStiffSettings};
-
-/// Step of the forward differences in `θ` (a relative change of the parameter
-/// of 0.2 %).
-pub const DIFF_STEP: f64 = 2e-3;
+use super::sensitivity::{harmonic_derivatives, Perturbed, EPS};
+use crate::dynstiff::{measure_from, DynStiffPoint, DynStiffSettings, Orbit};
 
 /// Why an evaluation has no residuals.
 #[derive(Debug, Clone)]
@@ -38,6 +36,14 @@ pub enum EvalFailure {
         point: usize,
         /// The integrator's error.
         error: hemopt_core::OdeError,
+    },
+    /// The mount has no stable periodic response of the forcing's period at a
+    /// point.
+    NotPeriodic {
+        /// The point's index.
+        point: usize,
+        /// What the response is instead.
+        response: crate::dynstiff::Response,
     },
 }
 
@@ -56,15 +62,15 @@ pub struct Forward<'a> {
 }
 
 /// One evaluation: the model's points, the residuals (two per point, see
-/// [`residual_pair`]) and the fluid states at the end of each point's run.
+/// [`residual_pair`]) and each point's periodic orbit.
 #[derive(Debug, Clone)]
 pub struct Evaluation {
     /// The model at each measured point.
     pub points: Vec<DynStiffPoint>,
     /// `[r_K, r_φ]` of each point, flattened.
     pub residuals: Vec<f64>,
-    /// The fluid state at the end of each point's run.
-    pub states: Vec<CycleState>,
+    /// The periodic orbit of each point.
+    pub orbits: Vec<Orbit>,
 }
 
 impl Evaluation {
@@ -107,29 +113,30 @@ impl Forward<'_> {
             .collect()
     }
 
-    /// Evaluate at `theta`, each point starting from `warm` (or from rest).
+    /// Evaluate at `theta`, each point starting from the orbit `warm` holds
+    /// for it (or from the mount's linear response).
     pub fn evaluate(
         &self,
         theta: &[f64],
-        warm: Option<&[CycleState]>,
+        warm: Option<&[Orbit]>,
     ) -> Result<Evaluation, EvalFailure> {
         let hem = self.mount(theta)?;
-        let runs: Vec<Result<(DynStiffPoint, CycleState), EvalFailure>> = self
+        let runs: Vec<Result<(DynStiffPoint, Orbit), EvalFailure>> = self
             .data
             .par_iter()
             .enumerate()
-            .map(|(i, m)| self.point(&hem, i, m, warm))
+            .map(|(i, m)| self.point(&hem, i, m, warm.and_then(|w| w.get(i))))
             .collect();
         let mut ev = Evaluation {
             points: Vec::with_capacity(self.data.len()),
             residuals: Vec::with_capacity(2 * self.data.len()),
-            states: Vec::with_capacity(self.data.len()),
+            orbits: Vec::with_capacity(self.data.len()),
         };
         for (run, m) in runs.into_iter().zip(self.data) {
-            let (p, s) = run?;
+            let (p, o) = run?;
             ev.residuals.extend(residual_pair(m, &p));
             ev.points.push(p);
-            ev.states.push(s);
+            ev.orbits.push(o);
         }
         Ok(ev)
     }
@@ -139,64 +146,118 @@ impl Forward<'_> {
         hem: &HemParams<f64>,
         i: usize,
         m: &Measurement,
-        warm: Option<&[CycleState]>,
-    ) -> Result<(DynStiffPoint, CycleState), EvalFailure> {
-        let rest = [0.0; HEM_STATES];
-        let start = warm.and_then(|w| w.get(i)).unwrap_or(&rest);
-        measure_from(
+        warm: Option<&Orbit>,
+    ) -> Result<(DynStiffPoint, Orbit), EvalFailure> {
+        let (p, orbit) = measure_from(
             hem,
             m.amplitude_mm * 1e-3,
             m.frequency_hz,
             self.settings,
-            start,
+            warm.map(|o| (&o.state, Some(&o.monodromy))),
         )
-        .map_err(|error| EvalFailure::Simulation { point: i, error })
+        .map_err(|error| EvalFailure::Simulation { point: i, error })?;
+        match orbit {
+            Some(o) if p.steady => Ok((p, o)),
+            _ => Err(EvalFailure::NotPeriodic {
+                point: i,
+                response: p.response,
+            }),
+        }
     }
 
-    /// The Jacobian of the residuals in `theta` at `at` (evaluated at `theta`),
-    /// by forward differences from `at`'s states; a column whose step leaves
-    /// the mount's allowed range is taken backwards.
-    pub fn jacobian(&self, theta: &[f64], at: &Evaluation) -> Result<DMatrix<f64>, EvalFailure> {
-        let n = theta.len();
-        let rows = at.residuals.len();
-        let columns: Vec<Result<Vec<f64>, EvalFailure>> = (0..n)
-            .into_par_iter()
-            .map(|j| self.column(theta, j, at))
+    /// The mounts `θ_j + ε` (or `− ε` where `+` leaves the allowed range)
+    /// of [`super::sensitivity`].
+    fn perturbed(
+        &self,
+        theta: &[f64],
+        amplitude_m: f64,
+        omega: f64,
+    ) -> Result<Perturbed, EvalFailure> {
+        let mut shakers = Vec::with_capacity(theta.len());
+        let mut eps = Vec::with_capacity(theta.len());
+        for j in 0..theta.len() {
+            let mut found = None;
+            for e in [EPS, -EPS] {
+                let mut t = theta.to_vec();
+                if let Some(x) = t.get_mut(j) {
+                    *x += e;
+                }
+                if let Ok(h) = self.mount(&t) {
+                    found = Some((h, e));
+                    break;
+                }
+            }
+            let (h, e) = found.ok_or_else(|| {
+                EvalFailure::Invalid(format!("hem.{}", self.names.get(j).copied().unwrap_or("?")))
+            })?;
+            shakers.push(Shaker {
+                hem: h,
+                amplitude: amplitude_m,
+                omega,
+            });
+            eps.push(e);
+        }
+        let in_fluid = self
+            .names
+            .iter()
+            .map(|n| !matches!(*n, "k_r" | "c_r"))
             .collect();
-        let mut jac = DMatrix::zeros(rows, n);
-        for (j, c) in columns.into_iter().enumerate() {
-            let c = c?;
-            for (i, v) in c.into_iter().enumerate() {
-                if let Some(x) = jac.get_mut((i, j)) {
-                    *x = v;
+        let index = self
+            .names
+            .iter()
+            .map(|n| hemopt_core::hem::hem_parameter(n).map_or(usize::MAX, |(i, _)| i))
+            .collect();
+        Ok(Perturbed {
+            shakers,
+            in_fluid,
+            eps,
+            index,
+        })
+    }
+
+    /// The Jacobian of the residuals in `theta` at `at` (evaluated at
+    /// `theta`), from the sensitivities of each point's orbit.
+    pub fn jacobian(&self, theta: &[f64], at: &Evaluation) -> Result<DMatrix<f64>, EvalFailure> {
+        let hem = self.mount(theta)?;
+        let n = theta.len();
+        let rows: Vec<Result<[Vec<f64>; 2], EvalFailure>> = self
+            .data
+            .par_iter()
+            .enumerate()
+            .map(|(i, m)| {
+                let (Some(p), Some(o)) = (at.points.get(i), at.orbits.get(i)) else {
+                    return Err(EvalFailure::Invalid(String::new()));
+                };
+                let amp = m.amplitude_mm * 1e-3;
+                let pert =
+                    self.perturbed(theta, amp, 2.0 * std::f64::consts::PI * m.frequency_hz)?;
+                let d = harmonic_derivatives(&hem, &pert, amp, p, o, self.settings)
+                    .map_err(|error| EvalFailure::Simulation { point: i, error })?;
+                // r_K = |K|/|K|_m − 1, r_φ = atan2(K'', K') − φ_m
+                let (k1, k2) = (p.storage_n_per_m, p.loss_n_per_m);
+                let mag2 = k1 * k1 + k2 * k2;
+                let mag = mag2.sqrt();
+                let rk = d
+                    .iter()
+                    .map(|(a, b)| (k1 * a + k2 * b) / (mag * m.stiffness_n_per_m))
+                    .collect();
+                let rphi = d.iter().map(|(a, b)| (k1 * b - k2 * a) / mag2).collect();
+                Ok([rk, rphi])
+            })
+            .collect();
+        let mut jac = DMatrix::zeros(2 * self.data.len(), n);
+        for (i, r) in rows.into_iter().enumerate() {
+            let [rk, rphi] = r?;
+            for (j, (a, b)) in rk.into_iter().zip(rphi).enumerate() {
+                if let Some(x) = jac.get_mut((2 * i, j)) {
+                    *x = a;
+                }
+                if let Some(x) = jac.get_mut((2 * i + 1, j)) {
+                    *x = b;
                 }
             }
         }
         Ok(jac)
-    }
-
-    fn column(&self, theta: &[f64], j: usize, at: &Evaluation) -> Result<Vec<f64>, EvalFailure> {
-        let mut first = None;
-        for h in [DIFF_STEP, -DIFF_STEP] {
-            let mut t = theta.to_vec();
-            if let Some(x) = t.get_mut(j) {
-                *x += h;
-            }
-            match self.evaluate(&t, Some(&at.states)) {
-                Ok(ev) => {
-                    return Ok(ev
-                        .residuals
-                        .iter()
-                        .zip(&at.residuals)
-                        .map(|(a, b)| (a - b) / h)
-                        .collect())
-                }
-                Err(e) => {
-                    first.get_or_insert(e);
-                }
-            }
-        }
-        Err(first.unwrap_or(EvalFailure::Invalid(String::new())))
     }
 }
 
@@ -267,9 +328,12 @@ struct Problem<'a> {
     u: DVector<f64>,
     /// The last evaluation, at `u` of the time.
     last: RefCell<Option<(DVector<f64>, Evaluation)>>,
-    /// The states of the last accepted parameters (where the last Jacobian
+    /// The evaluation of least cost so far, at `u` of the time: where a
+    /// start ends when the solver stops on parameters that fail to evaluate.
+    best: RefCell<Option<(DVector<f64>, Evaluation)>>,
+    /// The orbits of the last accepted parameters (where the last Jacobian
     /// was taken, or the start).
-    accepted: RefCell<Vec<CycleState>>,
+    accepted: RefCell<Vec<Orbit>>,
     iterations: Cell<usize>,
     evaluations: Cell<usize>,
     failure: RefCell<Option<String>>,
@@ -295,6 +359,14 @@ impl Problem<'_> {
         self.evaluations.set(self.evaluations.get() + 1);
         let ev = self.fwd.evaluate(&theta, Some(&warm)).ok()?;
         *self.last.borrow_mut() = Some((self.u.clone(), ev.clone()));
+        let better = self
+            .best
+            .borrow()
+            .as_ref()
+            .is_none_or(|(_, b)| ev.cost() < b.cost());
+        if better {
+            *self.best.borrow_mut() = Some((self.u.clone(), ev.clone()));
+        }
         Some(ev)
     }
 }
@@ -331,9 +403,9 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
         }
         let ev = self.current()?;
         self.iterations.set(self.iterations.get() + 1);
-        self.accepted.borrow_mut().clone_from(&ev.states);
+        self.accepted.borrow_mut().clone_from(&ev.orbits);
         let (theta, dtheta) = self.theta(&self.u);
-        self.evaluations.set(self.evaluations.get() + theta.len());
+        self.evaluations.set(self.evaluations.get() + 1);
         match self.fwd.jacobian(&theta, &ev) {
             Ok(mut jac) => {
                 for (j, d) in dtheta.iter().enumerate() {
@@ -344,9 +416,8 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
             Err(e) => {
                 *self.failure.borrow_mut() = Some(match e {
                     EvalFailure::Invalid(f) => format!("a difference step leaves the range of {f}"),
-                    EvalFailure::Simulation { .. } => {
-                        "a difference step's simulation failed".into()
-                    }
+                    EvalFailure::Simulation { .. } => "the sensitivities' simulation failed".into(),
+                    EvalFailure::NotPeriodic { .. } => "a point has no periodic response".into(),
                 });
                 None
             }
@@ -368,7 +439,8 @@ pub fn solve(
     let problem = Problem {
         fwd,
         settings,
-        accepted: RefCell::new(start.states.clone()),
+        accepted: RefCell::new(start.orbits.clone()),
+        best: RefCell::new(Some((u0.clone(), start.clone()))),
         last: RefCell::new(Some((u0.clone(), start))),
         u: u0,
         iterations: Cell::new(0),
@@ -399,20 +471,27 @@ pub fn solve(
         }
         other => Stop::Failed(format!("{other:?}")),
     };
-    let (theta, _) = problem.theta(&problem.u);
     let evaluation = problem.current();
     let iterations = problem.iterations.get();
     let evaluations = problem.evaluations.get();
     // The solver leaves its parameters at the best point it accepted, whose
-    // evaluation is cached or repeats an earlier one.
-    let evaluation = match evaluation {
-        Some(ev) => ev,
-        None => Evaluation {
-            points: Vec::new(),
-            residuals: vec![PENALTY; 2 * fwd.data.len()],
-            states: Vec::new(),
+    // evaluation is cached or repeats an earlier one; should that fail, the
+    // least-cost evaluation of the start.
+    let (u, evaluation) = match evaluation {
+        Some(ev) => (problem.u.clone(), ev),
+        None => match problem.best.borrow_mut().take() {
+            Some(b) => b,
+            None => (
+                problem.u.clone(),
+                Evaluation {
+                    points: Vec::new(),
+                    residuals: vec![PENALTY; 2 * fwd.data.len()],
+                    orbits: Vec::new(),
+                },
+            ),
         },
     };
+    let (theta, _) = problem.theta(&u);
     StartOutcome {
         theta,
         evaluation,

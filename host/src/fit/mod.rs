@@ -10,7 +10,10 @@
 
 pub mod data;
 pub mod lsq;
+pub mod sanity;
+pub mod sensitivity;
 pub mod stats;
+pub mod synthetic;
 pub mod vehicle;
 
 use hemopt_core::hem::{hem_parameter, HemRaw, HEM_VALUE_NAMES};
@@ -192,6 +195,8 @@ pub struct FitOutcome {
     pub stiffness_rms_percent: f64,
     /// RMS of the loss-angle errors (degrees).
     pub loss_angle_rms_deg: f64,
+    /// A poor fit ([`sanity::poor_fit`]): its warning leads the warnings.
+    pub poor: bool,
     /// Each measured point with the fitted model's.
     pub points: Vec<(Measurement, DynStiffPoint)>,
     /// Each start, in order.
@@ -230,6 +235,22 @@ fn at_point(e: EvalFailure, data: &[Measurement], what: &str) -> HemoptError {
                 None,
                 Some("check the mount's parameters".into()),
             )
+        }
+        EvalFailure::NotPeriodic { point, response } => {
+            let at = data.get(point).map_or(String::new(), |m| {
+                format!(
+                    " at {} mm, {} Hz",
+                    num(m.amplitude_mm),
+                    bound(m.frequency_hz)
+                )
+            });
+            HemoptError::Numerical {
+                context: format!("{what}{at}"),
+                message: format!(
+                    "the response is {}, not a stable periodic orbit of the forcing's period: its dynamic stiffness is not defined; check the mount's parameters or drop the point",
+                    response.describe()
+                ),
+            }
         }
     }
 }
@@ -305,6 +326,9 @@ pub fn fit(
                 continue;
             }
         };
+        if k == 0 {
+            sanity::check_scale(data, &start.points, settings.bound_factor)?;
+        }
         let o = lsq::solve(fwd, solver, &theta0, start);
         evaluations += o.evaluations - 1;
         let cost = o.evaluation.cost();
@@ -325,7 +349,7 @@ pub fn fit(
     let jac = fwd
         .jacobian(&best.theta, &best.evaluation)
         .map_err(|e| at_point(e, data, "the fitted mount's sensitivities"))?;
-    evaluations += n;
+    evaluations += 1;
     let st = stats::statistics(&jac, &best.evaluation.residuals);
     let values = fwd.values(&best.theta);
     let mut fitted = *base;
@@ -414,15 +438,13 @@ pub fn fit(
             }
         }
     }
-    let unsteady = best.evaluation.points.iter().filter(|p| !p.steady).count();
-    if unsteady > 0 {
-        warnings.push(format!(
-            "{unsteady} of {} fitted points did not reach steady state within {} cycles",
-            data.len(),
-            settings.dynstiff.max_cycles
-        ));
-    }
     let residuals = &best.evaluation.residuals;
+    let stiffness_rms_percent = 100.0 * rms(residuals.iter().step_by(2).copied());
+    let loss_angle_rms_deg = rms(residuals.iter().skip(1).step_by(2).copied()).to_degrees();
+    let poor = sanity::poor_fit(stiffness_rms_percent, loss_angle_rms_deg);
+    if let Some(w) = &poor {
+        warnings.insert(0, w.clone());
+    }
     let starts: Vec<StartSummary> = outcomes
         .iter()
         .map(|o| match o {
@@ -449,8 +471,9 @@ pub fn fit(
         parameters,
         correlation: st.correlation,
         residual_rms: rms(residuals.iter().copied()),
-        stiffness_rms_percent: 100.0 * rms(residuals.iter().step_by(2).copied()),
-        loss_angle_rms_deg: rms(residuals.iter().skip(1).step_by(2).copied()).to_degrees(),
+        stiffness_rms_percent,
+        loss_angle_rms_deg,
+        poor: poor.is_some(),
         points: data
             .iter()
             .copied()

@@ -178,7 +178,8 @@ pub fn text(o: &FitOutcome, time: &FitTime, out: &str) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "fitted {} parameters to {} points in {:.0} s ({:.0} CPU-s): residual RMS {:.3e} (|K| {:.2} %, loss angle {:.3} deg)",
+        "{}fitted {} parameters to {} points in {:.0} s ({:.0} CPU-s): residual RMS {:.3e} (|K| {:.2} %, loss angle {:.3} deg)",
+        if o.poor { "POOR FIT: " } else { "" },
         o.parameters.len(),
         o.points.len(),
         time.seconds,
@@ -227,6 +228,9 @@ pub fn markdown(o: &FitOutcome, run: &FitRun) -> String {
         o.starts.len(),
         o.best_start + 1
     );
+    if o.poor {
+        s.push_str("**A poor fit**: the model with these values does not describe the data (see the first warning).\n\n");
+    }
     s.push_str("| parameter | symbol | unit | start | fitted | standard error |\n|---|---|---|---|---|---|\n");
     for p in &o.parameters {
         let symbol = hem_parameter(p.name).map_or("", |(_, q)| q.symbol);
@@ -423,6 +427,7 @@ pub fn json(o: &FitOutcome, out: &str, time: &FitTime) -> Value {
         "loss_angle_rms_deg": o.loss_angle_rms_deg,
         "correlation": {"names": names, "matrix": o.correlation},
         "warnings": o.warnings,
+        "poor_fit": o.poor,
         "points": o.points.len(),
         "amplitudes_mm": amplitudes(o),
         "starts": starts,

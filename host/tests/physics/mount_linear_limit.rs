@@ -18,12 +18,9 @@ fn linear(decoupler: Decoupler, bell: bool) -> HemParams<f64> {
 
 fn tight() -> DynStiffSettings {
     DynStiffSettings {
-        samples_per_cycle: 64,
-        steady_tol: 1e-10,
-        steady_cycles: 2,
-        max_cycles: 4000,
         rtol: 1e-11,
         atol_frac: 1e-12,
+        ..DynStiffSettings::default()
     }
 }
 

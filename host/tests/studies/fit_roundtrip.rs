@@ -82,8 +82,9 @@ fn measurements(points: usize, seed: u64) -> Vec<Measurement> {
 #[test]
 fn a_changed_mount_with_one_percent_noise_is_fitted_back() {
     let data = measurements(12, 7);
-    let mut settings = FitSettings::new(RIG_PARAMETERS.to_vec());
-    settings.starts = 1;
+    // The default starts: from the built-in mount alone the search of this
+    // data set stops at a |K| residual of 7 % (a local minimum).
+    let settings = FitSettings::new(RIG_PARAMETERS.to_vec());
     let t0 = std::time::Instant::now();
     let out = fit(&HemRaw::baseline(), &data, &settings).unwrap();
     let secs = t0.elapsed().as_secs_f64();
