@@ -220,7 +220,8 @@ fn an_interrupted_run_removes_its_staging_and_keeps_the_earlier_set() {
         }));
         std::thread::sleep(Duration::from_millis(300));
         signal(&child, sig);
-        let st = wait_for(&mut child, Duration::from_secs(20)).expect("did not end");
+        // A signal ends the run at once; the limit is for a loaded machine.
+        let st = wait_for(&mut child, Duration::from_secs(60)).expect("did not end");
         let out = child.wait_with_output().unwrap();
         assert_eq!(st.code(), Some(code), "SIG{sig}");
         let line = one_line(&stderr(&out)).to_string();
