@@ -4,9 +4,13 @@
 //! measured amplitude and frequency; the fit is a bounded nonlinear least
 //! squares in the log-ratios of the chosen `[hem]` parameters to the
 //! configuration's values ([`lsq`]), from several starts, with standard errors
-//! and correlations from the Jacobian at the optimum ([`stats`]). The data come
-//! from CSV files ([`data`]). `docs/model.md` (Fitting the mount) gives the
-//! residuals, their weights and the parameterisation.
+//! and correlations from the Jacobian at the optimum ([`stats`]), the Jacobian
+//! from the periodic orbit's parameter sensitivities ([`sensitivity`]). The data
+//! come from CSV files ([`data`]) and are checked for a unit slip ([`sanity`]);
+//! [`synthetic`] makes data sets of known truth for the coverage check, and
+//! [`vehicle`] carries a fitted mount into models No. 1 and 2. `docs/model.md`
+//! (Fitting the mount) gives the residuals, their weights and the
+//! parameterisation.
 
 pub mod data;
 pub mod lsq;
