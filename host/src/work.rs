@@ -340,7 +340,7 @@ fn dynstiff_periods(s: &crate::dynstiff::DynStiffSettings) -> f64 {
 }
 
 /// A dynamic-stiffness sweep of `points` frequencies, each at most
-/// [`dynstiff_periods`] periods.
+/// `dynstiff_periods` periods.
 pub fn dynstiff(points: u64, s: &crate::dynstiff::DynStiffSettings) -> Work {
     let cycles = points as f64 * dynstiff_periods(s);
     Work {

@@ -4,7 +4,7 @@
 //!
 //! The orbit is the fixed point of `P(s) = s(T)` for `s(0) = s`
 //! (`docs/model.md`, (P1)–(P5)). From a start, each step integrates one period
-//! ([`pass`]) with the monodromy matrix `M = ∂s(T)/∂s(0)` from the variational
+//! (`pass`) with the monodromy matrix `M = ∂s(T)/∂s(0)` from the variational
 //! equations (`ode/variational.rs`) and solves
 //!
 //! ```text
