@@ -170,6 +170,17 @@ fn a_full_disk_is_exit_1_naming_the_file_and_leaves_nothing() {
     }
 }
 
+/// Whether signal `n` is ignored in this process (`SigIgn` of
+/// `/proc/self/status`, bit `n - 1`), as a child started from here inherits it.
+fn ignored_here(n: i32) -> bool {
+    let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
+    status
+        .lines()
+        .find_map(|l| l.strip_prefix("SigIgn:"))
+        .and_then(|m| u64::from_str_radix(m.trim(), 16).ok())
+        .is_some_and(|mask| mask >> (n - 1) & 1 == 1)
+}
+
 #[test]
 fn an_interrupted_run_removes_its_staging_and_keeps_the_earlier_set() {
     let dir = tempfile::tempdir().unwrap();
@@ -200,6 +211,11 @@ fn an_interrupted_run_removes_its_staging_and_keeps_the_earlier_set() {
         ("USR1", 138),
         ("ALRM", 142),
     ] {
+        // A signal ignored where the test runs (`nohup` ignores SIGHUP) is
+        // ignored by the child too, and hemopt keeps it so: nothing to see.
+        if ignored_here(code - 128) {
+            continue;
+        }
         let mut child = spawn(
             dir.path(),
             &[
