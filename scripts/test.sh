@@ -64,3 +64,4 @@ PYTHONDONTWRITEBYTECODE=1 HEMOPT=target/debug/hemopt \
 # argument of hemopt._native in hemopt/_native.pyi, and the Python part typed.
 # Run from target/, where its cache goes.
 (cd target && python-venv/bin/python -m mypy.stubtest hemopt)
+echo "== all checks and tests passed; the build folder holds $(du -sh target 2>/dev/null | cut -f1)"
