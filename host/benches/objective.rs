@@ -14,9 +14,12 @@ use hemopt_core::hem::DesignRatios;
 
 fn bench(c: &mut Criterion) {
     let default = Config::default();
-    let mut previous = Config::default();
-    previous.run_up.t_settle_s = 0.5;
-    previous.integrator.h_max_s = 5e-4;
+    let previous = Config::default()
+        .edited(|c| {
+            c.run_up.t_settle_s = 0.5;
+            c.integrator.h_max_s = 5e-4;
+        })
+        .expect("the previous defaults are valid");
     let mut g = c.benchmark_group("objective");
     g.sample_size(10);
     for (n, kind) in [

@@ -56,12 +56,13 @@ impl Setting {
         }
     }
     fn config(&self, base: &Config) -> Config {
-        let mut c = base.clone();
-        c.integrator.method = self.method;
-        c.integrator.rtol = self.rtol;
-        c.integrator.atol_frac = self.atol_frac;
-        c.integrator.h_max_s = self.h_max_s;
-        c
+        base.edited(|c| {
+            c.integrator.method = self.method;
+            c.integrator.rtol = self.rtol;
+            c.integrator.atol_frac = self.atol_frac;
+            c.integrator.h_max_s = self.h_max_s;
+        })
+        .unwrap()
     }
     fn name(&self) -> &'static str {
         match self.method {
@@ -270,8 +271,9 @@ fn transient(base: &Config, kind: ModelKind, designs: &[Vec<f64>]) {
             extra
                 .iter()
                 .map(|&k| {
-                    let mut c = reference.clone();
-                    c.run_up.t_settle_s = settle + f64::from(k) * revolution;
+                    let c = reference
+                        .edited(|c| c.run_up.t_settle_s = settle + f64::from(k) * revolution)
+                        .unwrap();
                     run(&c, kind, r).unwrap().objective
                 })
                 .collect()

@@ -35,12 +35,14 @@ fn eval(cfg: &Config, kind: ModelKind) -> (Measures, f64) {
 }
 
 fn with(method: Method, tol: f64, h_max: f64) -> Config {
-    let mut c = Config::default();
-    c.integrator.method = method;
-    c.integrator.rtol = tol;
-    c.integrator.atol_frac = tol;
-    c.integrator.h_max_s = h_max;
-    c
+    Config::default()
+        .edited(|c| {
+            c.integrator.method = method;
+            c.integrator.rtol = tol;
+            c.integrator.atol_frac = tol;
+            c.integrator.h_max_s = h_max;
+        })
+        .unwrap()
 }
 
 fn main() {
@@ -95,11 +97,14 @@ fn main() {
         println!("|---|---|---|---|---|");
         let default_settle = Config::default().run_up.t_settle_s;
         for (settle, fade) in [(0.5, 0.0), (0.5, 0.25), (default_settle, 0.0)] {
-            let mut c = with(Method::Rodas4, 1e-7, 5e-4);
-            c.run_up.fade_in_s = fade;
-            c.run_up.t_settle_s = settle;
+            let c = with(Method::Rodas4, 1e-7, 5e-4)
+                .edited(|c| {
+                    c.run_up.fade_in_s = fade;
+                    c.run_up.t_settle_s = settle;
+                })
+                .unwrap();
             let (short, _) = eval(&c, kind);
-            c.run_up.t_settle_s = 2.0;
+            let c = c.edited(|c| c.run_up.t_settle_s = 2.0).unwrap();
             let (long, _) = eval(&c, kind);
             println!(
                 "| {settle} | {fade} | {:.6e} | {:.6e} | {:.2e} |",

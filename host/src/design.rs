@@ -169,11 +169,10 @@ mod tests {
 
     #[test]
     fn rubber_changed_in_hem_is_refused_for_the_vehicle_models_only() {
-        let mut cfg = Config::default();
+        let cfg = Config::default();
         assert!(check_applies(&cfg, ModelKind::Full).is_ok());
-        if let Some(k) = cfg.hem.get_mut("c_r") {
-            *k *= 2.0;
-        }
+        let c_r = cfg.hem.get("c_r").unwrap();
+        let cfg = cfg.with_hem("c_r", 2.0 * c_r).unwrap();
         assert!(check_applies(&cfg, ModelKind::Single).is_ok());
         for kind in [ModelKind::Full, ModelKind::Powertrain] {
             match check_applies(&cfg, kind) {

@@ -243,11 +243,13 @@ fn firmware() -> &'static Firmware {
 /// The host configuration of the reference: defaults, with the adaptive
 /// Rosenbrock 2(3) at tight tolerances.
 fn reference_config() -> Config {
-    let mut cfg = Config::default();
-    cfg.integrator.method = Method::Rosenbrock23;
-    cfg.integrator.rtol = 1e-7;
-    cfg.integrator.atol_frac = 1e-7;
-    cfg
+    Config::default()
+        .edited(|cfg| {
+            cfg.integrator.method = Method::Rosenbrock23;
+            cfg.integrator.rtol = 1e-7;
+            cfg.integrator.atol_frac = 1e-7;
+        })
+        .unwrap()
 }
 
 fn reference_window(t_start: f64, t_end: f64) -> Window<f64> {

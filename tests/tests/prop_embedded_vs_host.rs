@@ -56,11 +56,13 @@ const T_START: f64 = 0.1;
 const T_END: f64 = 0.25;
 
 fn reference_config() -> Config {
-    let mut cfg = Config::default();
-    cfg.integrator.method = Method::Rosenbrock23;
-    cfg.integrator.rtol = 1e-7;
-    cfg.integrator.atol_frac = 1e-7;
-    cfg
+    Config::default()
+        .edited(|cfg| {
+            cfg.integrator.method = Method::Rosenbrock23;
+            cfg.integrator.rtol = 1e-7;
+            cfg.integrator.atol_frac = 1e-7;
+        })
+        .unwrap()
 }
 
 struct Run {

@@ -78,7 +78,8 @@ pub fn commented_toml(cfg: &Config) -> String {
     let plain = toml::to_string(&rest).unwrap_or_default();
     let body = match plain.parse::<DocumentMut>() {
         Ok(mut doc) => {
-            let schema = serde_json::to_value(schemars::schema_for!(Config)).unwrap_or_default();
+            let schema =
+                serde_json::to_value(schemars::schema_for!(super::RawConfig)).unwrap_or_default();
             let defs = schema.get("$defs").cloned().unwrap_or(Value::Null);
             annotate(doc.as_table_mut(), &schema, &defs);
             doc.to_string()

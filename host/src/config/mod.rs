@@ -2,13 +2,19 @@
 //! lives here, with its unit and provenance in `docs/parameters.md`.
 //!
 //! A configuration file overrides any subset of the defaults; unknown keys are
-//! refused. [`Config::validate`] checks every field and names the first bad one.
+//! refused. [`RawConfig`] is the configuration as written, tables with public
+//! fields; [`RawConfig::validate`] checks every field and names the first bad
+//! one. [`Config`] is a configuration that passed that check: its one field is
+//! private, it is read through `Deref` and changed only by
+//! [`Config::edited`], which checks again, so every function that takes a
+//! `&Config` holds a valid one without checking it.
 //!
 //! - `commented`: the configuration as TOML with a comment on every key;
 //! - [`design`]: the `[design]` table, the design variables and their bounds;
 //! - [`hem`]: the `[hem]` table, read, written, commented and documented through
 //!   the core's one list of the mount's parameters;
 //! - `idle`: the `[idle]` table, the engine's constant speed of the idle duty;
+//! - `validate`: [`RawConfig::validate`], every field checked;
 //! - this file: the other tables and the whole configuration.
 
 use hemopt_core::excitation::SpeedProfile;
@@ -22,6 +28,7 @@ mod commented;
 pub mod design;
 pub mod hem;
 mod idle;
+mod validate;
 
 pub use design::{DesignConfig, DesignPoint, DesignSpace};
 pub use hem::{DecouplerKind, HemConfig};
@@ -248,10 +255,10 @@ impl Default for ReproduceConfig {
     }
 }
 
-/// The whole configuration.
+/// The whole configuration as written: every table, not yet checked.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema, Default)]
 #[serde(deny_unknown_fields, default)]
-pub struct Config {
+pub struct RawConfig {
     /// The mount (all three mounts of models No. 1 and 2 share it); its keys are
     /// commented from the core's parameter list, not from this schema.
     #[schemars(skip)]
@@ -278,16 +285,66 @@ pub struct Config {
     pub idle: IdleConfig,
 }
 
+/// A configuration that passed [`RawConfig::validate`]; read it through
+/// `Deref` (`cfg.hem.k_r`), change it through [`Config::edited`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "RawConfig", into = "RawConfig")]
+pub struct Config(RawConfig);
+
+impl From<Config> for RawConfig {
+    fn from(cfg: Config) -> RawConfig {
+        cfg.0
+    }
+}
+
+impl std::ops::Deref for Config {
+    type Target = RawConfig;
+    fn deref(&self) -> &RawConfig {
+        &self.0
+    }
+}
+
+impl Default for Config {
+    /// The built-in defaults, which are valid (`tests::defaults_are_valid`).
+    fn default() -> Self {
+        Config(RawConfig::default())
+    }
+}
+
+impl TryFrom<RawConfig> for Config {
+    type Error = HemoptError;
+    fn try_from(raw: RawConfig) -> Result<Self, HemoptError> {
+        Config::new(raw)
+    }
+}
+
 impl Config {
+    /// Check `raw`; the error names its first bad field.
+    pub fn new(raw: RawConfig) -> Result<Self, HemoptError> {
+        raw.validate()?;
+        Ok(Config(raw))
+    }
+
+    /// This configuration changed by `edit`, checked again.
+    pub fn edited(&self, edit: impl FnOnce(&mut RawConfig)) -> Result<Self, HemoptError> {
+        let mut raw = self.0.clone();
+        edit(&mut raw);
+        Config::new(raw)
+    }
+
+    /// The tables, to change and check again through [`Config::new`].
+    pub fn into_raw(self) -> RawConfig {
+        self.0
+    }
+
     /// Parse TOML over the defaults and validate.
     pub fn from_toml(text: &str) -> Result<Self, HemoptError> {
-        let cfg: Config = toml::from_str(text).map_err(|e| HemoptError::Config {
+        let raw: RawConfig = toml::from_str(text).map_err(|e| HemoptError::Config {
             message: e.message().to_string(),
             span: e.span().map(|s| (s.start, s.end)),
             source_text: text.to_string(),
         })?;
-        cfg.validate()?;
-        Ok(cfg)
+        Config::new(raw)
     }
 
     /// Read a TOML file over the defaults and validate; only a regular file of
@@ -315,23 +372,32 @@ impl Config {
     /// validated as the `[hem]` table is (the error names `hem.<key>` and its
     /// range).
     pub fn with_hem(&self, key: &str, value: f64) -> Result<Config, HemoptError> {
-        let mut c = self.clone();
-        let Some(slot) = c.hem.get_mut(key) else {
-            let keys: Vec<&str> = hemopt_core::hem::HEM_PARAMETERS
-                .iter()
-                .map(|p| p.name)
-                .collect();
-            return Err(HemoptError::Input {
-                field: format!("hem.{key}"),
-                message: format!(
-                    "`{key}` is not a value of [hem]; allowed: {}",
-                    keys.join(", ")
-                ),
-            });
-        };
-        *slot = value;
-        c.validate()?;
-        Ok(c)
+        self.with_hem_values(&[(key, value)])
+    }
+
+    /// This configuration with the `[hem]` values `pairs` set, validated once
+    /// with all of them in (as a `[hem]` table that gives them is), so a set
+    /// of values valid together is taken in any order. The error names the
+    /// first unknown key or bad field.
+    pub fn with_hem_values(&self, pairs: &[(&str, f64)]) -> Result<Config, HemoptError> {
+        let mut c = self.0.clone();
+        for &(key, value) in pairs {
+            let Some(slot) = c.hem.get_mut(key) else {
+                let keys: Vec<&str> = hemopt_core::hem::HEM_PARAMETERS
+                    .iter()
+                    .map(|p| p.name)
+                    .collect();
+                return Err(HemoptError::Input {
+                    field: format!("hem.{key}"),
+                    message: format!(
+                        "`{key}` is not a value of [hem]; allowed: {}",
+                        keys.join(", ")
+                    ),
+                });
+            };
+            *slot = value;
+        }
+        Config::new(c)
     }
 
     /// The configuration as TOML.
@@ -345,160 +411,58 @@ impl Config {
         commented::commented_toml(self)
     }
 
-    /// Check every field; the error names the first bad one.
-    pub fn validate(&self) -> Result<(), HemoptError> {
-        self.hem.params()?;
-        self.design_space()?;
-        self.run_up.profile()?;
-        ParamError::check("single.mass_kg", self.single.mass_kg, 0.0, 1e4, true)?;
-        ParamError::check(
-            "single.force_fraction",
-            self.single.force_fraction,
-            0.0,
-            1.0,
-            true,
-        )?;
-        self.run_up.window(&self.objective)?;
-        ParamError::check("integrator.rtol", self.integrator.rtol, 1e-14, 0.1, false)?;
-        ParamError::check(
-            "integrator.atol_frac",
-            self.integrator.atol_frac,
-            1e-14,
-            0.1,
-            false,
-        )?;
-        ParamError::check(
-            "integrator.h_max_s",
-            self.integrator.h_max_s,
-            0.0,
-            0.1,
-            true,
-        )?;
-        ParamError::check(
-            "integrator.rk4_step_s",
-            self.integrator.rk4_step_s,
-            1e-9,
-            1e-2,
-            false,
-        )?;
-        self.engine
-            .validate()
-            .map_err(|e| HemoptError::Vehicle(e.into()))?;
-        let shared = self.hem.params()?;
-        self.vehicle
-            .validate()
-            .and_then(|()| {
-                // Each mount's own fluid with the shared one, as the models build it.
-                for (i, m) in self.vehicle.powertrain.mounts.iter().enumerate() {
-                    m.fluid(i, &shared)?;
-                }
-                Ok(())
-            })
-            .map_err(|e| {
-                // Name the field with its table, as the configuration spells it.
-                HemoptError::Vehicle(match e {
-                    crate::vehicle::VehicleError::Config {
-                        field,
-                        value,
-                        allowed,
-                    } => crate::vehicle::VehicleError::Config {
-                        field: format!("vehicle.{field}"),
-                        value,
-                        allowed,
-                    },
-                    e => e,
-                })
-            })?;
-        self.road.validate()?;
-        self.idle.validate()?;
-        let r = &self.reproduce;
-        let count = |name: &'static str, v: u64, lo: f64, hi: f64| {
-            ParamError::check(name, v as f64, lo, hi, false)
-        };
-        count("reproduce.budget", r.budget, 1.0, 1e6)?;
-        count("reproduce.quick_budget", r.quick_budget, 1.0, 1e6)?;
-        ParamError::check(
-            "reproduce.study_rpm_min",
-            r.study_rpm_min,
-            0.0,
-            20_000.0,
-            true,
-        )?;
-        ParamError::check(
-            "reproduce.study_rpm_max",
-            r.study_rpm_max,
-            r.study_rpm_min,
-            20_000.0,
-            false,
-        )?;
-        count("reproduce.study_points", r.study_points as u64, 1.0, 1000.0)?;
-        count(
-            "reproduce.quick_study_points",
-            r.quick_study_points as u64,
-            1.0,
-            1000.0,
-        )?;
-        ParamError::check("reproduce.steady_tol", r.steady_tol, 0.0, 0.5, true)?;
-        count(
-            "reproduce.steady_revolutions",
-            r.steady_revolutions as u64,
-            1.0,
-            1000.0,
-        )?;
-        ParamError::check(
-            "reproduce.steady_t_max_s",
-            r.steady_t_max_s,
-            0.0,
-            600.0,
-            true,
-        )?;
-        ParamError::check(
-            "reproduce.quick_t_ramp_s",
-            r.quick_t_ramp_s,
-            0.0,
-            3600.0,
-            true,
-        )?;
-        ParamError::check(
-            "reproduce.quick_t_settle_s",
-            r.quick_t_settle_s,
-            0.0,
-            3600.0,
-            false,
-        )?;
-        // At least 1 rpm: Fig. 4 holds one bin per width over the run-up's
-        // speed range (at most 20 000 bins), never a number that overflows.
-        ParamError::check("reproduce.fig4_bin_rpm", r.fig4_bin_rpm, 1.0, 5000.0, false)?;
-        count("reproduce.local_points", r.local_points as u64, 0.0, 7.0)?;
-        Ok(())
-    }
-
     /// The configuration `--quick` runs with: shorter run-up, smaller budgets;
     /// validated.
     pub fn quick(&self) -> Result<Config, HemoptError> {
-        let mut c = self.clone();
-        c.run_up.t_ramp_s = self.reproduce.quick_t_ramp_s;
-        c.run_up.t_settle_s = self.reproduce.quick_t_settle_s;
-        c.reproduce.budget = self.reproduce.quick_budget;
-        c.reproduce.study_points = self.reproduce.quick_study_points;
-        c.reproduce.steady_t_max_s = self.reproduce.quick_steady_t_max_s;
-        c.validate()?;
-        Ok(c)
+        let r = self.reproduce;
+        self.edited(|c| {
+            c.run_up.t_ramp_s = r.quick_t_ramp_s;
+            c.run_up.t_settle_s = r.quick_t_settle_s;
+            c.reproduce.budget = r.quick_budget;
+            c.reproduce.study_points = r.quick_study_points;
+            c.reproduce.steady_t_max_s = r.quick_steady_t_max_s;
+        })
     }
 
-    /// The configuration a run with `--quick` (`quick`) or without it takes,
-    /// validated.
+    /// The configuration a run with `--quick` (`quick`) or without it takes.
     pub fn quick_if(&self, quick: bool) -> Result<Config, HemoptError> {
         if quick {
             self.quick()
         } else {
-            self.validate()?;
             Ok(self.clone())
         }
     }
+}
 
+impl RawConfig {
     /// The design variables, validated.
     pub fn design_space(&self) -> Result<DesignSpace, HemoptError> {
         self.design.space()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_valid() {
+        // `Config::default` hands out the built-in tables unchecked: they must pass.
+        assert!(RawConfig::default().validate().is_ok());
+    }
+
+    #[test]
+    fn an_edit_is_checked_again() {
+        let cfg = Config::default();
+        let bad = cfg.edited(|c| c.single.mass_kg = -1.0);
+        assert!(matches!(bad, Err(e) if e.to_string().contains("single.mass_kg")));
+        let good = cfg.edited(|c| c.single.mass_kg = 100.0);
+        assert!(matches!(good, Ok(c) if c.single.mass_kg == 100.0));
+    }
+
+    #[test]
+    fn deserialized_configurations_are_checked() {
+        let bad: Result<Config, _> = toml::from_str("[single]\nmass_kg = -1.0\n");
+        assert!(bad.is_err());
     }
 }

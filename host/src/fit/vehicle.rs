@@ -31,7 +31,7 @@ fn factor(key: &str, value: f64) -> f64 {
 /// `cfg` with the fitted values `fitted` (`[hem]` keys, SI units) carried into
 /// models No. 1 and 2 by the rule of this module; validated.
 pub fn vehicle_config(cfg: &Config, fitted: &[(&str, f64)]) -> Result<Config, HemoptError> {
-    let mut out = cfg.clone();
+    let mut out = cfg.clone().into_raw();
     let builtin = HemConfig::default();
     for &(key, value) in fitted {
         if VEHICLE_RUBBER_KEYS.contains(&key) {
@@ -45,8 +45,7 @@ pub fn vehicle_config(cfg: &Config, fitted: &[(&str, f64)]) -> Result<Config, He
             *slot = b;
         }
     }
-    out.validate()?;
-    Ok(out)
+    Config::new(out)
 }
 
 #[cfg(test)]

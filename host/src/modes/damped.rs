@@ -88,11 +88,12 @@ pub fn damped_modes(
     design: &dyn Design<f64>,
     lin: Linearization,
 ) -> Result<Vec<DampedMode>, HemoptError> {
-    let mut c = cfg.clone();
-    c.hem.decoupler = match lin {
-        Linearization::DecouplerLocked => DecouplerKind::Locked,
-        Linearization::DecouplerFree => DecouplerKind::Free,
-    };
+    let c = cfg.edited(|c| {
+        c.hem.decoupler = match lin {
+            Linearization::DecouplerLocked => DecouplerKind::Locked,
+            Linearization::DecouplerFree => DecouplerKind::Free,
+        }
+    })?;
     let profile = SpeedProfile::constant(c.run_up.rpm_start)?;
     let scenario = crate::scenario::Scenario::driven(&c, profile, 1.0)?;
     models::vehicle(&c, kind, design, &scenario, "--model", Linearize)

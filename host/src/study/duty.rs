@@ -74,13 +74,12 @@ impl DutySettings {
 /// The configuration of a quick look: [`Config::quick`]'s run-up, 1 s of idle and
 /// 2 s of road after 1 s of settling each.
 pub fn quick_config(cfg: &Config) -> Result<Config, HemoptError> {
-    let mut c = cfg.quick()?;
-    c.idle.settle_s = c.idle.settle_s.min(1.0);
-    c.idle.duration_s = c.idle.duration_s.min(1.0);
-    c.road.settle_s = c.road.settle_s.min(1.0);
-    c.road.duration_s = c.road.duration_s.min(2.0);
-    c.validate()?;
-    Ok(c)
+    cfg.quick()?.edited(|c| {
+        c.idle.settle_s = c.idle.settle_s.min(1.0);
+        c.idle.duration_s = c.idle.duration_s.min(1.0);
+        c.road.settle_s = c.road.settle_s.min(1.0);
+        c.road.duration_s = c.road.duration_s.min(2.0);
+    })
 }
 
 /// One ε-constraint sub-problem.

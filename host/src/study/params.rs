@@ -30,7 +30,7 @@ pub fn study_parameter_key(name: &str) -> Option<&'static str> {
 /// A configuration with parameter `name` (a symbol as in [`STUDY_PARAMETERS`] or
 /// a `[hem]` key) multiplied by `factor`.
 pub fn scaled_parameter(cfg: &Config, name: &str, factor: f64) -> Result<Config, HemoptError> {
-    let mut c = cfg.clone();
+    let mut c = cfg.clone().into_raw();
     let key = study_parameter_key(name);
     let Some(slot) = key.and_then(|k| c.hem.get_mut(k)) else {
         return Err(HemoptError::Input {
@@ -45,8 +45,7 @@ pub fn scaled_parameter(cfg: &Config, name: &str, factor: f64) -> Result<Config,
     // In models No. 1 and 2 each mount carries its own rubber (per direction);
     // K_r and C_r scale it there too, as the K_r design ratio does.
     c.vehicle.scale_rubber(key.unwrap_or_default(), factor);
-    c.validate()?;
-    Ok(c)
+    Config::new(c)
 }
 
 /// One curve of Fig. 3: steady-state peak versus speed for a parameter factor.

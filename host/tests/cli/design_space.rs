@@ -15,10 +15,12 @@ fn with_design(text: &str) -> Config {
 }
 
 /// A cheap run-up: the equivalences hold on any.
-fn short(mut cfg: Config) -> Config {
-    cfg.run_up.t_ramp_s = 0.5;
-    cfg.run_up.t_settle_s = 0.2;
-    cfg
+fn short(cfg: Config) -> Config {
+    cfg.edited(|c| {
+        c.run_up.t_ramp_s = 0.5;
+        c.run_up.t_settle_s = 0.2;
+    })
+    .unwrap()
 }
 
 #[test]
@@ -40,8 +42,9 @@ fn a_ratio_on_a_chosen_variable_is_that_parameter_changed_by_hand() {
         .unwrap()
         .parse("--ratios", "1.7, 1")
         .unwrap();
-    let mut by_hand = short(Config::default());
-    *by_hand.hem.get_mut("i_d").unwrap() *= 1.7;
+    let by_hand = short(Config::default());
+    let i_d = by_hand.hem.get("i_d").unwrap();
+    let by_hand = by_hand.with_hem("i_d", 1.7 * i_d).unwrap();
     let base = DesignRatios::baseline();
     for kind in [ModelKind::Single, ModelKind::Powertrain] {
         let a = models::evaluate(&id, kind, &p).unwrap().objective;
@@ -62,13 +65,9 @@ fn same_as_by_hand(
     design: &dyn hemopt_core::hem::Design<f64>,
     by_hand: impl Fn(&mut hemopt::vehicle::config::MountConfig),
 ) {
-    let mut changed = short(Config::default());
-    changed
-        .vehicle
-        .powertrain
-        .mounts
-        .iter_mut()
-        .for_each(by_hand);
+    let changed = short(Config::default())
+        .edited(|c| c.vehicle.powertrain.mounts.iter_mut().for_each(by_hand))
+        .unwrap();
     let a = models::evaluate(cfg, ModelKind::Powertrain, design)
         .unwrap()
         .objective;

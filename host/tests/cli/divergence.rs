@@ -21,17 +21,21 @@ use hemopt_core::OdeError;
 const DIVERGENT_TOML: &str = "[integrator]\nmethod = \"rk4\"\nrk4_step_s = 1e-2\n";
 
 fn divergent() -> Config {
-    let mut cfg = Config::default();
-    cfg.integrator.method = Method::Rk4;
-    cfg.integrator.rk4_step_s = 1e-2;
-    cfg
+    Config::default()
+        .edited(|c| {
+            c.integrator.method = Method::Rk4;
+            c.integrator.rk4_step_s = 1e-2;
+        })
+        .unwrap()
 }
 
 /// A short run-up, so that each evaluation is cheap.
-fn short(mut cfg: Config) -> Config {
-    cfg.run_up.t_settle_s = 0.05;
-    cfg.run_up.t_ramp_s = 0.2;
-    cfg
+fn short(cfg: Config) -> Config {
+    cfg.edited(|c| {
+        c.run_up.t_settle_s = 0.05;
+        c.run_up.t_ramp_s = 0.2;
+    })
+    .unwrap()
 }
 
 #[test]
@@ -120,8 +124,9 @@ fn an_objective_is_finite_or_an_error_never_nan_or_infinite() {
     // objective or a simulation error.
     let mut seen = (0, 0);
     for h in [2e-5, 1e-4, 3e-4, 1e-3, 1e-2] {
-        let mut cfg = short(divergent());
-        cfg.integrator.rk4_step_s = h;
+        let cfg = short(divergent())
+            .edited(|c| c.integrator.rk4_step_s = h)
+            .unwrap();
         for design in [[1.0; N_DESIGN], [0.5; N_DESIGN], [2.0; N_DESIGN]] {
             let d = DesignRatios::new(design).unwrap();
             match models::evaluate(&cfg, ModelKind::Single, &d) {

@@ -16,14 +16,16 @@ use hemopt::models::ModelKind;
 use hemopt::scenario::{Duty, Scenario};
 
 fn road_config(rtol: f64) -> Config {
-    let mut cfg = Config::default();
-    cfg.road.settle_s = 0.5;
-    cfg.road.duration_s = 1.0;
-    // The road moves the mounts by a tenth of a millimetre: the absolute
-    // tolerances (fractions of a 1 mm stroke) tighten with the relative one.
-    cfg.integrator.rtol = rtol;
-    cfg.integrator.atol_frac = rtol;
-    cfg
+    Config::default()
+        .edited(|cfg| {
+            cfg.road.settle_s = 0.5;
+            cfg.road.duration_s = 1.0;
+            // The road moves the mounts by a tenth of a millimetre: the absolute
+            // tolerances (fractions of a 1 mm stroke) tighten with the relative one.
+            cfg.integrator.rtol = rtol;
+            cfg.integrator.atol_frac = rtol;
+        })
+        .unwrap()
 }
 
 fn largest_relative_gap(rtol: f64) -> (f64, Vec<f64>, Vec<f64>) {

@@ -413,20 +413,21 @@ fn the_duties_measure_what_their_inputs_drive() {
     // itself with its input removed: no input, no motion.
     let cfg = Config::default();
     let d = DesignRatios::baseline();
-    let quiet = Config {
-        idle: hemopt::config::IdleConfig {
-            duration_s: 0.5,
-            settle_s: 0.5,
-            ..cfg.idle
-        },
-        road: RoadConfig {
-            class: RoadClass::Smooth,
-            duration_s: 0.5,
-            settle_s: 0.5,
-            ..cfg.road
-        },
-        ..cfg.clone()
-    };
+    let quiet = cfg
+        .edited(|c| {
+            c.idle = hemopt::config::IdleConfig {
+                duration_s: 0.5,
+                settle_s: 0.5,
+                ..cfg.idle
+            };
+            c.road = RoadConfig {
+                class: RoadClass::Smooth,
+                duration_s: 0.5,
+                settle_s: 0.5,
+                ..cfg.road
+            };
+        })
+        .unwrap();
     let duty = |duty| {
         measure(
             &quiet,

@@ -19,14 +19,16 @@ use hemopt_core::ode::System;
 use nalgebra::DMatrix;
 
 /// The fluid off and every damper zero: a conservative mechanical system.
-fn undamped(mut cfg: Config) -> Config {
-    for m in cfg.vehicle.powertrain.mounts.iter_mut() {
-        m.hydraulic = false;
-        m.damping_n_s_per_m = [0.0; 3];
-    }
-    cfg.vehicle.suspension.front.damper_n_s_per_m = 0.0;
-    cfg.vehicle.suspension.rear.damper_n_s_per_m = 0.0;
-    cfg
+fn undamped(cfg: Config) -> Config {
+    cfg.edited(|cfg| {
+        for m in cfg.vehicle.powertrain.mounts.iter_mut() {
+            m.hydraulic = false;
+            m.damping_n_s_per_m = [0.0; 3];
+        }
+        cfg.vehicle.suspension.front.damper_n_s_per_m = 0.0;
+        cfg.vehicle.suspension.rear.damper_n_s_per_m = 0.0;
+    })
+    .unwrap()
 }
 
 #[test]
@@ -144,11 +146,14 @@ fn oscillating(a: DMatrix<f64>) -> Vec<(f64, f64)> {
 #[test]
 fn the_damped_modes_are_the_eigenvalues_of_the_finite_difference_jacobian() {
     for lin in Linearization::BOTH {
-        let mut cfg = Config::default();
-        cfg.hem.decoupler = match lin {
-            Linearization::DecouplerLocked => DecouplerKind::Locked,
-            Linearization::DecouplerFree => DecouplerKind::Free,
-        };
+        let cfg = Config::default()
+            .edited(|cfg| {
+                cfg.hem.decoupler = match lin {
+                    Linearization::DecouplerLocked => DecouplerKind::Locked,
+                    Linearization::DecouplerFree => DecouplerKind::Free,
+                }
+            })
+            .unwrap();
         let profile = SpeedProfile::constant(cfg.run_up.rpm_start).unwrap();
         let scenario = Scenario::driven(&cfg, profile, 1.0).unwrap();
         let d = DesignRatios::baseline();
@@ -285,12 +290,12 @@ fn ride_modes(cfg: &Config) -> Vec<(f64, f64)> {
 /// give the typical 20–45 %.
 #[test]
 fn the_body_and_wheel_damping_is_the_suspension_dampers() {
-    let typical = {
-        let mut c = Config::default();
-        c.vehicle.suspension.front.damper_n_s_per_m = 1290.0;
-        c.vehicle.suspension.rear.damper_n_s_per_m = 1620.0;
-        c
-    };
+    let typical = Config::default()
+        .edited(|c| {
+            c.vehicle.suspension.front.damper_n_s_per_m = 1290.0;
+            c.vehicle.suspension.rear.damper_n_s_per_m = 1620.0;
+        })
+        .unwrap();
     for cfg in [Config::default(), typical.clone()] {
         let (hemopt, ride) = (ride_modes(&cfg), ride_model(&cfg));
         assert_eq!(hemopt.len(), 7, "{hemopt:?}");
@@ -307,9 +312,12 @@ fn the_body_and_wheel_damping_is_the_suspension_dampers() {
     assert!(ride_modes(&typical)
         .iter()
         .all(|&(_, z)| (0.2..0.45).contains(&z)));
-    let mut none = Config::default();
-    none.vehicle.suspension.front.damper_n_s_per_m = 0.0;
-    none.vehicle.suspension.rear.damper_n_s_per_m = 0.0;
+    let none = Config::default()
+        .edited(|c| {
+            c.vehicle.suspension.front.damper_n_s_per_m = 0.0;
+            c.vehicle.suspension.rear.damper_n_s_per_m = 0.0;
+        })
+        .unwrap();
     let undamped = ride_modes(&none);
     assert_eq!(undamped.len(), 7, "{undamped:?}");
     assert!(undamped.iter().all(|&(_, z)| z < 1e-3), "{undamped:?}");

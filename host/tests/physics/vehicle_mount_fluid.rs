@@ -5,20 +5,21 @@
 
 #![allow(clippy::unwrap_used, clippy::panic)]
 
-use hemopt::config::Config;
+use hemopt::config::{Config, RawConfig};
 use hemopt::models::{self, ModelKind};
 use hemopt::vehicle::VehicleError;
 use hemopt_core::hem::DesignRatios;
 
-fn short() -> Config {
-    let mut cfg = Config::default();
+fn short() -> RawConfig {
+    let mut cfg = RawConfig::default();
     cfg.run_up.t_ramp_s = 0.5;
     cfg.run_up.t_settle_s = 0.2;
     cfg
 }
 
-fn objective(cfg: &Config) -> f64 {
-    models::evaluate(cfg, ModelKind::Powertrain, &DesignRatios::baseline())
+fn objective(cfg: &RawConfig) -> f64 {
+    let cfg = Config::new(cfg.clone()).unwrap();
+    models::evaluate(&cfg, ModelKind::Powertrain, &DesignRatios::baseline())
         .unwrap()
         .objective
 }
@@ -86,20 +87,14 @@ fn keys_a_mount_cannot_take_are_refused_naming_the_field() {
     cfg.vehicle.powertrain.mounts[0]
         .hem
         .insert("a_m".into(), 2.0e-3);
-    match models::evaluate(&cfg, ModelKind::Powertrain, &DesignRatios::baseline()) {
-        Err(e) => assert!(
-            e.to_string().contains("powertrain.mounts[0].hem.a_b"),
-            "{e}"
-        ),
-        Ok(_) => panic!("a bell plate larger than the mount must be refused"),
-    }
-    // The configuration refuses it as it is read, under its table.
-    match cfg.validate() {
+    // The configuration refuses it as it is read, under its table (no model
+    // can be built from a configuration that did not pass).
+    match Config::new(cfg) {
         Err(e) => assert!(
             e.to_string()
                 .contains("vehicle.powertrain.mounts[0].hem.a_b"),
             "{e}"
         ),
-        Ok(()) => panic!("the configuration must refuse it"),
+        Ok(_) => panic!("the configuration must refuse it"),
     }
 }

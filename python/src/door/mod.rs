@@ -95,29 +95,8 @@ pub fn hem_value(cfg: &Config, key: &str) -> Result<f64> {
 /// together is taken whatever their order. The error names the first bad
 /// field.
 pub fn with_hem(cfg: &Config, pairs: &[(String, f64)]) -> Result<Config> {
-    match pairs {
-        [] => Ok(cfg.clone()),
-        [(key, value)] => cfg.with_hem(key, *value),
-        _ => {
-            if let Some((key, _)) = pairs.iter().find(|(k, _)| cfg.hem.get(k).is_none()) {
-                return Err(unknown_key(cfg, key));
-            }
-            let mut doc: toml::Table =
-                toml::from_str(&cfg.to_toml()).map_err(|e| HemoptError::Numerical {
-                    context: "configuration".into(),
-                    message: format!("its TOML does not read back: {e}"),
-                })?;
-            let mut hem = match doc.remove("hem") {
-                Some(toml::Value::Table(t)) => t,
-                _ => toml::Table::new(),
-            };
-            for (key, value) in pairs {
-                hem.insert(key.clone(), toml::Value::Float(*value));
-            }
-            doc.insert("hem".into(), toml::Value::Table(hem));
-            Config::from_toml(&doc.to_string())
-        }
-    }
+    let pairs: Vec<(&str, f64)> = pairs.iter().map(|(k, v)| (k.as_str(), *v)).collect();
+    cfg.with_hem_values(&pairs)
 }
 
 /// The `[hem]` values of `cfg` that differ from the built-in ones, in the
