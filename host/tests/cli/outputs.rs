@@ -269,10 +269,12 @@ fn an_interrupted_run_removes_its_staging_and_keeps_the_earlier_set() {
         ],
     );
     std::thread::sleep(Duration::from_millis(800));
-    signal(&child, "INT");
+    // SIGTERM: a shell without job control starts its background commands
+    // with SIGINT ignored, and hemopt keeps an ignored signal ignored.
+    signal(&child, "TERM");
     assert_eq!(
         wait_for(&mut child, Duration::from_secs(20)).and_then(|s| s.code()),
-        Some(130)
+        Some(143)
     );
     assert_eq!(names(&snapshot(dir.path())), names(&before));
 }
