@@ -9,9 +9,15 @@
 //!   error-controlled (with dense output: samples come from the interpolant, not from
 //!   steps cut to the sample grid) or at a fixed step (what an ECU runs), and solves
 //!   its linear systems through a [`LinearSolve`] (`linsolve.rs`): a dense LU by
-//!   default, or a model's own structured elimination;
+//!   default, or a model's own structured elimination; the stages of one trial
+//!   step and their scratch are `stages.rs`;
 //! - `control.rs`: [`Tolerances`], the error norm and the step-size controller that
-//!   Dopri5 and the Rosenbrock methods share.
+//!   Dopri5 and the Rosenbrock methods share;
+//! - `hook.rs`: what an accepted step hands to its observer (the periodic
+//!   solver records and replays steps through it);
+//! - `variational.rs`: the variational equations integrated beside the state
+//!   ([`ColumnForcing`], [`Unforced`]), for the monodromy matrix and the
+//!   parameter sensitivities.
 //!
 //! Every integrator implements [`Integrator::advance`], which hands back the state
 //! at a target time exactly, so a caller samples the solution on a uniform grid
@@ -24,6 +30,7 @@ pub(crate) mod hook;
 mod linsolve;
 mod rk4;
 mod rosenbrock;
+mod stages;
 mod tableau;
 pub(crate) mod variational;
 
