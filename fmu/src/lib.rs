@@ -15,7 +15,9 @@
 //! - [`model`]: forces, derivatives, their analytic partials, the inputs' paths
 //!   and the system Co-Simulation integrates;
 //! - [`describe`]: the model description, `modelDescription.xml`;
-//! - [`instance`]: one instance and FMI 2.0's state machine, in safe Rust;
+//! - [`instance`]: one instance and FMI 2.0's state machine, in safe Rust (its
+//!   Model Exchange and Co-Simulation operations in `instance/exchange.rs` and
+//!   `instance/cosim.rs`);
 //! - [`state`]: a saved state as bytes;
 //! - [`ffi`]: the C functions, the only `unsafe` code of hemopt (see its
 //!   module documentation for what keeps the importer safe).
