@@ -181,16 +181,22 @@ fn transient<S: System<f64, N>, const N: usize>(
     y
 }
 
-#[test]
-fn a_hardening_duffing_oscillator_settles_where_shooting_says() {
-    let sys = Oscillator {
+/// A hardening Duffing oscillator forced at 1.4 times its linear frequency:
+/// one stable orbit, far from the jump.
+fn hardening_duffing() -> Oscillator {
+    Oscillator {
         w0: 1.0,
         zeta: 0.1,
         beta: 1.0,
         force: 0.5,
         omega: 1.4,
         pump: 0.0,
-    };
+    }
+}
+
+#[test]
+fn a_hardening_duffing_oscillator_settles_where_shooting_says() {
+    let sys = hardening_duffing();
     let period = TAU / sys.omega;
     let mut integ = integrator::<f64, 2>(1e-9, 1e-11, period);
     let mut buf = vec![0.0; 8192];
@@ -318,14 +324,7 @@ fn the_mount_locked_without_its_bell_has_the_closed_form_stiffness() {
 /// variational columns.
 #[test]
 fn the_monodromy_matrix_matches_differences_of_the_period_map() {
-    let sys = Oscillator {
-        w0: 1.0,
-        zeta: 0.1,
-        beta: 1.0,
-        force: 0.5,
-        omega: 1.4,
-        pump: 0.0,
-    };
+    let sys = hardening_duffing();
     let period = TAU / sys.omega;
     let mut integ = integrator::<f64, 2>(1e-10, 1e-12, period);
     let mut buf = vec![0.0; 8192];

@@ -6,8 +6,9 @@
 
 use hemopt::engine::EngineConfig;
 use hemopt::vehicle::config::VehicleConfig;
-use hemopt::vehicle::full::{FullVehicleModel, FULL_STATES};
-use hemopt::vehicle::powertrain::{PowertrainModel, POWERTRAIN_STATES};
+use hemopt::vehicle::full::FullVehicleModel;
+use hemopt::vehicle::powertrain::PowertrainModel;
+use hemopt::vehicle::VehicleModel;
 use hemopt_core::excitation::SpeedProfile;
 use hemopt_core::hem::{DesignRatios, HemParams, HemRaw};
 use hemopt_core::ode::{Integrator, RosenbrockMethod, Tolerances};
@@ -17,6 +18,21 @@ const DT: f64 = 5e-4;
 
 fn profile() -> SpeedProfile<f64> {
     SpeedProfile::run_up(1200.0, 3000.0, 0.05, 0.3).unwrap()
+}
+
+/// The vertical forces of the three mounts at each sample, from rest.
+fn vertical_mount_forces<const N: usize>(m: &VehicleModel<N>) -> Vec<[f64; 3]> {
+    let mut integ = hemopt::vehicle::rosenbrock(
+        RosenbrockMethod::Ros23,
+        Tolerances::new(1e-7, m.atol(1e-3, 1e-7), 1e-14, DT).unwrap(),
+    );
+    let (mut t, mut y) = (0.0, [0.0; N]);
+    (1..=SAMPLES)
+        .map(|k| {
+            integ.advance(m, &mut t, &mut y, f64::from(k) * DT).unwrap();
+            m.mount_forces(&y).map(|f| f.vertical_down_n())
+        })
+        .collect()
 }
 
 fn powertrain_forces() -> Vec<[f64; 3]> {
@@ -29,19 +45,7 @@ fn powertrain_forces() -> Vec<[f64; 3]> {
         profile(),
     )
     .unwrap();
-    let mut integ = hemopt::vehicle::rosenbrock(
-        RosenbrockMethod::Ros23,
-        Tolerances::new(1e-7, m.atol(1e-3, 1e-7), 1e-14, DT).unwrap(),
-    );
-    let (mut t, mut y) = (0.0, [0.0; POWERTRAIN_STATES]);
-    (1..=SAMPLES)
-        .map(|k| {
-            integ
-                .advance(&m, &mut t, &mut y, f64::from(k) * DT)
-                .unwrap();
-            m.mount_forces(&y).map(|f| f.vertical_down_n())
-        })
-        .collect()
+    vertical_mount_forces(&m)
 }
 
 fn full_forces(body_scale: f64) -> Vec<[f64; 3]> {
@@ -58,19 +62,7 @@ fn full_forces(body_scale: f64) -> Vec<[f64; 3]> {
         profile(),
     )
     .unwrap();
-    let mut integ = hemopt::vehicle::rosenbrock(
-        RosenbrockMethod::Ros23,
-        Tolerances::new(1e-7, m.atol(1e-3, 1e-7), 1e-14, DT).unwrap(),
-    );
-    let (mut t, mut y) = (0.0, [0.0; FULL_STATES]);
-    (1..=SAMPLES)
-        .map(|k| {
-            integ
-                .advance(&m, &mut t, &mut y, f64::from(k) * DT)
-                .unwrap();
-            m.mount_forces(&y).map(|f| f.vertical_down_n())
-        })
-        .collect()
+    vertical_mount_forces(&m)
 }
 
 /// RMS of the difference over the RMS of the reference, per mount (worst mount).
