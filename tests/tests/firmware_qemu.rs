@@ -31,7 +31,10 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
 
-use hemopt::config::{Config, Method};
+mod common;
+
+use common::reference_config;
+use hemopt::config::Config;
 use hemopt::models;
 use hemopt::scenario::Scenario;
 use hemopt_core::excitation::SpeedProfile;
@@ -239,18 +242,6 @@ fn firmware() -> &'static Firmware {
 // ---------------------------------------------------------------------------------
 // Host reference
 // ---------------------------------------------------------------------------------
-
-/// The host configuration of the reference: defaults, with the adaptive
-/// Rosenbrock 2(3) at tight tolerances.
-fn reference_config() -> Config {
-    Config::default()
-        .edited(|cfg| {
-            cfg.integrator.method = Method::Rosenbrock23;
-            cfg.integrator.rtol = 1e-7;
-            cfg.integrator.atol_frac = 1e-7;
-        })
-        .unwrap()
-}
 
 fn reference_window(t_start: f64, t_end: f64) -> Window<f64> {
     Window::new(setup::SAMPLE_RATE_HZ, setup::CUTOFF_HZ, t_start, t_end).unwrap()

@@ -11,7 +11,9 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use hemopt::config::{Config, Method};
+mod common;
+
+use common::reference_config;
 use hemopt::models;
 use hemopt_core::excitation::SpeedProfile;
 use hemopt_core::hem::DesignRatios;
@@ -54,16 +56,6 @@ const SAMPLE_REL_MAX_TOL: f64 = 5e-3;
 /// firmware, shortened.
 const T_START: f64 = 0.1;
 const T_END: f64 = 0.25;
-
-fn reference_config() -> Config {
-    Config::default()
-        .edited(|cfg| {
-            cfg.integrator.method = Method::Rosenbrock23;
-            cfg.integrator.rtol = 1e-7;
-            cfg.integrator.atol_frac = 1e-7;
-        })
-        .unwrap()
-}
 
 struct Run {
     objective: f64,
