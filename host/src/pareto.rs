@@ -3,7 +3,9 @@
 //!
 //! A design *dominates* another when it is no worse in every objective and better
 //! in one. The front is the feasible designs no feasible design dominates
-//! (duplicates, equal in every objective, kept once: the first). Its *knee* is the
+//! (duplicates kept once, the first: equal in every objective, or one design
+//! found twice — ratios equal to [`SAME_DESIGN`] — whose measures differ by the
+//! integrator's noise). Its *knee* is the
 //! design closest to the ideal point (each objective's best on the front) after
 //! each objective is scaled to [0, 1] over the front: the design that gives up least
 //! in every duty at once. The ε-constraint method (Haimes, Lasdon & Wismer 1971)
@@ -28,6 +30,19 @@ pub fn dominates(a: &[f64], b: &[f64]) -> bool {
         && a.iter().zip(b).any(|(x, y)| x < y)
 }
 
+/// Two ratios closer than this (relative) are one design: the duty study's
+/// files print ten significant digits, and two searches that end within them
+/// ended on the same design.
+pub const SAME_DESIGN: f64 = 1e-9;
+
+/// Whether two designs' ratios agree to [`SAME_DESIGN`] in every variable.
+fn same_design(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len()
+        && a.iter()
+            .zip(b)
+            .all(|(x, y)| (x - y).abs() <= SAME_DESIGN * x.abs().max(y.abs()))
+}
+
 /// Indices of the feasible, finite candidates no other feasible candidate
 /// dominates, in the order of the first objective (ties by the next).
 pub fn front(cands: &[Candidate]) -> Vec<usize> {
@@ -40,13 +55,13 @@ pub fn front(cands: &[Candidate]) -> Vec<usize> {
                 .any(|o| ok(o) && dominates(&o.objectives, &cands[i].objectives))
         })
         .collect();
-    // Equal objectives: keep the first.
+    // Equal objectives, or one design twice: keep the first.
     let mut kept: Vec<usize> = Vec::with_capacity(idx.len());
     for &i in &idx {
-        if !kept
-            .iter()
-            .any(|&k| cands[k].objectives == cands[i].objectives)
-        {
+        if !kept.iter().any(|&k| {
+            cands[k].objectives == cands[i].objectives
+                || same_design(&cands[k].ratios, &cands[i].ratios)
+        }) {
             kept.push(i);
         }
     }
@@ -109,10 +124,33 @@ mod tests {
 
     fn c(o: &[f64], feasible: bool) -> Candidate {
         Candidate {
-            ratios: vec![1.0],
+            ratios: o.to_vec(),
             objectives: o.to_vec(),
             feasible,
         }
+    }
+
+    #[test]
+    fn one_design_found_twice_is_on_the_front_once() {
+        let design = |r: f64, o: &[f64]| Candidate {
+            ratios: vec![r, 1.0],
+            objectives: o.to_vec(),
+            feasible: true,
+        };
+        // The same ratios to ten digits, measures apart by noise in opposite
+        // directions (neither dominates): one design, the first kept.
+        let cands = [
+            design(0.7, &[1.0, 2.0 + 1e-9]),
+            design(0.7 * (1.0 + 1e-12), &[1.0 + 1e-9, 2.0]),
+            design(0.8, &[1.5, 1.5]),
+        ];
+        assert_eq!(front(&cands), vec![0, 2]);
+        // Ratios apart by more than the files' digits: two designs.
+        let apart = [
+            cands[0].clone(),
+            design(0.7 * (1.0 + 1e-6), &[1.0 + 1e-9, 2.0]),
+        ];
+        assert_eq!(front(&apart), vec![0, 1]);
     }
 
     #[test]

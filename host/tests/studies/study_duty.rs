@@ -67,13 +67,13 @@ fn the_quick_duty_study_writes_a_front_of_feasible_non_dominated_designs() {
             assert!((0.5..=2.0).contains(&x), "ratio {x} outside the box");
         }
         // Improvements are maximised: no member is beaten in all three by another
-        // design. Two searches may end on one design (the same ratios to the
-        // CSV's ten digits) with measures apart by the integrator's noise; those
-        // are one design, not one beating the other.
+        // design; and one design found by two searches (the same ratios to the
+        // CSV's ten digits) is on the front once.
         for b in &front {
-            if (0..5).all(|k| a[k] == b[k]) {
+            if std::ptr::eq(*a, *b) {
                 continue;
             }
+            assert!((0..5).any(|k| a[k] != b[k]), "one design twice: {a:?}");
             let (ia, ib) = (imp(a), imp(b));
             let dominated =
                 ib.iter().zip(&ia).all(|(y, x)| y >= x) && ib.iter().zip(&ia).any(|(y, x)| y > x);
