@@ -32,7 +32,11 @@ for t in thumbv6m-none-eabi riscv32imac-unknown-none-elf; do
   cargo build -p hemopt-core --target "$t" --features micromath
 done
 echo "== tests"
-cargo test --workspace
+# The libraries, binaries and test targets, then the documentation's examples;
+# the examples/ programs (measurements, run by hand) are compiled by clippy
+# above and not linked again here.
+cargo test --workspace --lib --bins --tests
+cargo test --workspace --doc
 cargo test -p hemopt-core --features micromath --lib real::
 echo "== the FMU under FMPy: hemopt fmu writes it, fmu/tests (pytest) run it"
 scripts/setup-python.sh
