@@ -5,6 +5,10 @@ cd "$(dirname "$0")/.."
 
 scripts/setup.sh
 
+# One build from a clean tree (what CI does): incremental compilation's caches
+# would cost CPU time and about a GB of disk for nothing.
+export CARGO_INCREMENTAL=0
+
 echo "== rust-version: the toolchain is the declared one"
 msrv="$(sed -n 's/^rust-version *= *"\([0-9.]*\)".*/\1/p' Cargo.toml | head -n 1)"
 channel="$(sed -n 's/^channel *= *"\(.*\)".*/\1/p' rust-toolchain.toml | head -n 1)"
