@@ -104,6 +104,10 @@ pub fn run(ctx: &Ctx, a: &FitArgs) -> Result<(), HemoptError> {
     stage.record_work(time.work);
     stage.publish()?;
     let out = a.out.display().to_string();
+    // The weak direction on stderr too, whatever the output's form.
+    if let Some(w) = &outcome.weak_direction {
+        eprintln!("hemopt: warning: {}", w.warning());
+    }
     if ctx.json {
         emit_json(&report::fit::json(&outcome, &out, &time))
     } else {

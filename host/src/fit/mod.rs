@@ -45,6 +45,8 @@ pub const WEAK_RELATIVE_ERROR: f64 = 0.1;
 /// |correlation| above which two parameters count as not separated.
 pub const STRONG_CORRELATION: f64 = 0.95;
 
+pub use sanity::{weak_direction, WeakDirection, WEAK_PAIR, WEAK_PAIR_CORRELATION};
+
 /// Starts after the first are drawn with log-ratios uniform in
 /// `[−ln SPREAD, ln SPREAD]` (within the bounds).
 pub const START_SPREAD: f64 = 2.0;
@@ -213,6 +215,9 @@ pub struct FitOutcome {
     /// What the user should know: undetermined parameters, strong
     /// correlations, bounds, unsteady points.
     pub warnings: Vec<String>,
+    /// The weak `c_1`–`c_b` direction when the data cannot separate them
+    /// (its warning is among the warnings).
+    pub weak_direction: Option<WeakDirection>,
     /// The configuration's mount with the fitted values.
     pub fitted: HemRaw<f64>,
     /// Evaluations over all starts and the statistics.
@@ -422,8 +427,21 @@ pub fn fit(
             ));
         }
     }
+    let weak = weak_direction(&settings.names, &st.correlation);
+    if let Some(w) = &weak {
+        warnings.push(w.warning());
+    }
     for i in 0..n {
         for j in (i + 1)..n {
+            // The weak pair has its own warning.
+            let pair = [settings.names.get(i), settings.names.get(j)];
+            if weak.is_some()
+                && pair
+                    .iter()
+                    .all(|p| p.is_some_and(|p| WEAK_PAIR.contains(p)))
+            {
+                continue;
+            }
             if let Some(c) = st
                 .correlation
                 .get(i)
@@ -487,6 +505,7 @@ pub fn fit(
         best_start,
         starts_at_best,
         warnings,
+        weak_direction: weak,
         fitted,
         evaluations,
     })

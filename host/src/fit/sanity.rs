@@ -13,6 +13,9 @@
 //!   [`POOR_STIFFNESS_RMS_PERCENT`] or whose loss-angle residual RMS exceeds
 //!   [`POOR_LOSS_ANGLE_RMS_DEG`] (several times the noise of a rig) is a poor
 //!   one: published, with a warning saying so.
+//! - Weak direction: a fit of both `c_1` and `c_b` whose estimates are
+//!   correlated by [`WEAK_PAIR_CORRELATION`] or more (either sign) cannot
+//!   separate them: a warning names the direction.
 
 use super::data::Measurement;
 use crate::dynstiff::DynStiffPoint;
@@ -96,11 +99,97 @@ pub fn poor_fit(stiffness_rms_percent: f64, loss_angle_rms_deg: f64) -> Option<S
     })
 }
 
+/// The pair of compliances the rig's curves separate worst: the upper
+/// chamber's `c_1` and the bellows' `c_b` (the curves fix mostly their sum).
+pub const WEAK_PAIR: [&str; 2] = ["c_1", "c_b"];
+
+/// |correlation| of the [`WEAK_PAIR`]'s estimates from which the fit warns
+/// that the data cannot separate them (`docs/fit.md`).
+pub const WEAK_PAIR_CORRELATION: f64 = 0.9;
+
+/// The weak `c_1`–`c_b` direction of a fit whose data cannot separate them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WeakDirection {
+    /// The two parameters.
+    pub parameters: [&'static str; 2],
+    /// The correlation of their estimates.
+    pub correlation: f64,
+}
+
+impl WeakDirection {
+    /// The warning.
+    pub fn warning(&self) -> String {
+        let (a, b) = (self.parameters[0], self.parameters[1]);
+        let along = if self.correlation < 0.0 {
+            format!("{a} up and {b} down together")
+        } else {
+            format!("{a} and {b} up together")
+        };
+        format!(
+            "the data cannot separate {a} and {b} (correlation {:.3}): along the weak direction ({along}, in relative terms) the curves hardly change, so their standard errors understate the error of each; the combination is determined, not {a} and {b} apart: measure at more amplitudes or frequencies, or hold one of them",
+            self.correlation
+        )
+    }
+}
+
+/// The weak `c_1`–`c_b` direction of a fit of `names` with the estimates'
+/// `correlation`: `Some` when both are fitted and their |correlation| is at
+/// least [`WEAK_PAIR_CORRELATION`].
+pub fn weak_direction(names: &[&str], correlation: &[Vec<Option<f64>>]) -> Option<WeakDirection> {
+    let i = names.iter().position(|n| *n == WEAK_PAIR[0])?;
+    let j = names.iter().position(|n| *n == WEAK_PAIR[1])?;
+    let c = correlation.get(i)?.get(j).copied().flatten()?;
+    (c.abs() >= WEAK_PAIR_CORRELATION).then_some(WeakDirection {
+        parameters: WEAK_PAIR,
+        correlation: c,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // test code may fail loudly
     use super::*;
     use crate::dynstiff::Response;
+
+    /// The statistics of a fit of `names` whose Jacobian (in log-ratios) has
+    /// the column of `c_b` equal to that of `c_1` times `mix`, plus `own`
+    /// times a column of its own (`own = 0`: the curves see only their
+    /// combination), over 20 residuals with noise-like values.
+    fn weak_of(own: f64) -> Option<WeakDirection> {
+        let names = ["k_r", "c_1", "c_b"];
+        let m = 20;
+        let jac = nalgebra::DMatrix::from_fn(m, 3, |i, j| {
+            let x = i as f64 / m as f64;
+            let c1 = (3.0 * x).sin() + 0.2;
+            match j {
+                0 => 1.0 + x * x,
+                1 => c1,
+                _ => 0.8 * c1 + own * (7.0 * x).cos(),
+            }
+        });
+        let r: Vec<f64> = (0..m)
+            .map(|i| 1e-3 * ((i * 37 % 11) as f64 - 5.0))
+            .collect();
+        let st = super::super::stats::statistics(&jac, &r);
+        weak_direction(&names, &st.correlation)
+    }
+
+    #[test]
+    fn data_that_cannot_separate_c_1_and_c_b_get_the_warning_and_data_that_can_do_not() {
+        // Nearly the same column (a little of its own): the estimates are
+        // anticorrelated beyond the threshold, the warning names the pair.
+        let w = weak_of(0.02).expect("the weak direction");
+        assert_eq!(w.parameters, ["c_1", "c_b"]);
+        assert!(w.correlation < -WEAK_PAIR_CORRELATION, "{}", w.correlation);
+        assert!(w.warning().contains("cannot separate c_1 and c_b"));
+        assert!(w.warning().contains("c_1 up and c_b down"));
+        // A column of its own as large as the shared one: separated.
+        assert_eq!(weak_of(1.0), None);
+        // Only one of them fitted: nothing to separate.
+        let corr = vec![vec![Some(1.0), Some(-0.99)], vec![Some(-0.99), Some(1.0)]];
+        assert!(weak_direction(&["c_1", "c_2"], &corr).is_none());
+        assert!(weak_direction(&["c_1", "c_b"], &corr).is_some());
+    }
 
     fn point(k: f64) -> DynStiffPoint {
         DynStiffPoint {

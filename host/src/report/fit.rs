@@ -427,6 +427,10 @@ pub fn json(o: &FitOutcome, out: &str, time: &FitTime) -> Value {
         "loss_angle_rms_deg": o.loss_angle_rms_deg,
         "correlation": {"names": names, "matrix": o.correlation},
         "warnings": o.warnings,
+        "weak_direction": o.weak_direction.as_ref().map(|w| json!({
+            "parameters": w.parameters,
+            "correlation": w.correlation,
+        })),
         "poor_fit": o.poor,
         "points": o.points.len(),
         "amplitudes_mm": amplitudes(o),
