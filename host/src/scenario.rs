@@ -9,7 +9,9 @@
 //! - **road**: the engine off, the tyres on the `[road]`;
 //! - **idle+road**: both at once;
 //! - **driven**: the engine at a given speed profile for a given time
-//!   (`simulate --rpm`, the steady states of Fig. 3).
+//!   (`simulate --rpm`, the steady states of Fig. 3);
+//! - **drive-away**: from idle through the switching speed of the switchable
+//!   mount (`[switch]`, `docs/model.md` §24).
 //!
 //! Each fixes the engine's speed profile, whether eq. (11) drives the engine,
 //! the road (if any) and the sampling window: from the settle time to the end
@@ -211,6 +213,40 @@ impl Scenario {
             cfg.objective.cutoff_hz,
             0.0,
             seconds,
+        )?;
+        Ok(Scenario {
+            duty: None,
+            profile,
+            engine_on: true,
+            road: None,
+            base: None,
+            window,
+        })
+    }
+
+    /// The drive-away of `[switch]`: `[idle] rpm` for `drive_idle_s`, then
+    /// linearly to `drive_rpm` in `drive_ramp_s`, held for `drive_hold_s`, the
+    /// forcing on from the start, a still ground; sampled from `drive_settle_s`.
+    pub fn drive_away(cfg: &Config) -> Result<Self, HemoptError> {
+        let s = cfg.switch();
+        s.validate(cfg.idle.rpm)?;
+        let profile =
+            SpeedProfile::run_up(cfg.idle.rpm, s.drive_rpm, s.drive_idle_s, s.drive_ramp_s)
+                .map_err(|e| ParamError {
+                    field: match e.field {
+                        "run_up.rpm_start" => "idle.rpm",
+                        "run_up.rpm_end" => "switch.drive_rpm",
+                        "run_up.t_settle" => "switch.drive_idle_s",
+                        _ => "switch.drive_ramp_s",
+                    },
+                    ..e
+                })?;
+        let t_end = s.drive_idle_s + s.drive_ramp_s + s.drive_hold_s;
+        let window = Window::new(
+            cfg.objective.sample_rate_hz,
+            cfg.objective.cutoff_hz,
+            s.drive_settle_s,
+            t_end,
         )?;
         Ok(Scenario {
             duty: None,

@@ -1,7 +1,8 @@
 //! `hemopt study params`: the parameter study of Fig. 3; `hemopt study duty`:
 //! every duty of the mount at once; `hemopt study fidelity`: the
 //! multi-fidelity strategy against plain DTS and the transfer
-//! (`docs/multifidelity.md`). Each is published into one folder as a set with
+//! (`docs/multifidelity.md`); `hemopt study switchable`: the switchable mount
+//! against the best passive one. Each is published into one folder as a set with
 //! its `manifest.json`.
 
 use std::path::PathBuf;
@@ -82,6 +83,24 @@ pub enum StudyKind {
         #[arg(long, default_value = "paper", allow_hyphen_values = true)]
         objective: String,
     },
+    /// The switchable mount (a second inertia track opened at idle by a valve
+    /// on engine speed) against the best passive two-duty design, in model No. 1.
+    Switchable {
+        /// Output directory.
+        #[arg(
+            long,
+            default_value = "hemopt-out/study-switchable",
+            allow_hyphen_values = true
+        )]
+        out: PathBuf,
+        /// Small budgets, short runs.
+        #[arg(long)]
+        quick: bool,
+        /// DTS seed of both searches (default: reproduce.seed of the
+        /// configuration).
+        #[arg(long, allow_hyphen_values = true, value_parser = super::args::whole)]
+        seed: Option<u64>,
+    },
 }
 
 /// Run `hemopt study`.
@@ -100,6 +119,7 @@ pub fn run(ctx: &Ctx, a: &StudyArgs) -> Result<(), HemoptError> {
             seeds,
             objective,
         } => fidelity(ctx, out, *quick, *seeds, objective),
+        StudyKind::Switchable { out, quick, seed } => switchable(ctx, out, *quick, *seed),
     }
 }
 
@@ -226,4 +246,52 @@ fn duty(
     let work = super::figures(&w, &clock);
     let summary = DutySummary::of(&study, out, work);
     super::publish(ctx, stage, files, work, &summary, DutySummary::text)
+}
+
+fn switchable(
+    ctx: &Ctx,
+    out: &std::path::Path,
+    quick: bool,
+    seed: Option<u64>,
+) -> Result<(), HemoptError> {
+    use crate::report::switchable::SwitchSummary;
+    use crate::study::switchable::{quick_config, switchable_study, SwitchSettings};
+    let cfg = if quick {
+        quick_config(&ctx.cfg)?
+    } else {
+        ctx.cfg.quick_if(false)?
+    };
+    let seed = seed.unwrap_or(cfg.reproduce.seed);
+    let settings = if quick {
+        SwitchSettings::quick(seed)
+    } else {
+        SwitchSettings::full(seed)
+    };
+    let w = work::switchable_study(&cfg, &settings)?;
+    ctx.admit(&w)?;
+    let clock = CpuClock::start();
+    let command = format!(
+        "hemopt study switchable --seed {seed}{}",
+        if quick { " --quick" } else { "" }
+    );
+    let stage = ctx
+        .outputs
+        .folder("--out", out, &command, &crate::report::switchable::names())?;
+    let bar = ctx.progress().count(
+        "switchable study (model No. 1)",
+        2 * settings.budget,
+        "designs",
+    );
+    let study = switchable_study(&cfg, &settings, &bar).map_err(|e| {
+        e.in_run(
+            "switchable study (run-up, idle, road, drive-away)".into(),
+            None,
+            crate::study::hint(&cfg),
+        )
+    })?;
+    drop(bar);
+    let files = crate::report::switchable::files(&cfg, &study, &command)?;
+    let work = super::figures(&w, &clock);
+    let summary = SwitchSummary::of(&study, out, work);
+    super::publish(ctx, stage, files, work, &summary, SwitchSummary::text)
 }

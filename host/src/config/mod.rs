@@ -15,6 +15,8 @@
 //!   the core's one list of the mount's parameters;
 //! - `idle`: the `[idle]` table, the engine's constant speed of the idle duty;
 //! - `validate`: [`RawConfig::validate`], every field checked;
+//! - [`switch`]: the optional `[switch]` table, the switchable mount of model
+//!   No. 1, its valve's controller and the drive-away;
 //! - this file: the other tables and the whole configuration.
 
 use hemopt_core::excitation::SpeedProfile;
@@ -28,11 +30,13 @@ mod commented;
 pub mod design;
 pub mod hem;
 mod idle;
+pub mod switch;
 mod validate;
 
 pub use design::{DesignConfig, DesignPoint, DesignSpace};
 pub use hem::{DecouplerKind, HemConfig};
 pub use idle::IdleConfig;
+pub use switch::SwitchConfig;
 
 /// Model No. 3 (seed Section IV.B).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
@@ -283,6 +287,10 @@ pub struct RawConfig {
     pub road: crate::road::RoadConfig,
     /// The idle duty (model No. 1).
     pub idle: IdleConfig,
+    /// The switchable mount, its controller and the drive-away (optional: the
+    /// built-in values without it).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub switch: Option<SwitchConfig>,
 }
 
 /// A configuration that passed [`RawConfig::validate`]; read it through
@@ -435,6 +443,11 @@ impl Config {
 }
 
 impl RawConfig {
+    /// The `[switch]` table, or the built-in values without one.
+    pub fn switch(&self) -> SwitchConfig {
+        self.switch.unwrap_or_default()
+    }
+
     /// The design variables, validated.
     pub fn design_space(&self) -> Result<DesignSpace, HemoptError> {
         self.design.space()

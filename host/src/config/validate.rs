@@ -73,6 +73,9 @@ impl RawConfig {
             })?;
         self.road.validate()?;
         self.idle.validate()?;
+        if let Some(s) = &self.switch {
+            s.validate(self.idle.rpm)?;
+        }
         let r = &self.reproduce;
         let count = |name: &'static str, v: u64, lo: f64, hi: f64| {
             ParamError::check(name, v as f64, lo, hi, false)

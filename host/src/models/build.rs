@@ -1,7 +1,8 @@
 //! Each model built for a design under a scenario: the one place that turns
 //! (configuration, model, design, scenario) into a model — its mounts after the
 //! design, the engine's forcing on or off, what it stands on (the still ground,
-//! model No. 1's road, models No. 2 and No. 3's moving base).
+//! model No. 1's road, models No. 2 and No. 3's moving base); model No. 1 on
+//! switchable mounts is model No. 1 with each hydraulic mount's second track.
 
 use std::sync::Arc;
 
@@ -9,7 +10,7 @@ use hemopt_core::excitation::OrderCoeffs;
 use hemopt_core::hem::{Design, HemParams};
 use hemopt_core::single::SingleMount;
 
-use crate::config::Config;
+use crate::config::{Config, SwitchConfig};
 use crate::engine::EngineCoefficients;
 use crate::error::HemoptError;
 use crate::road::WheelInput;
@@ -18,6 +19,7 @@ use crate::vehicle::base::BodyBase;
 use crate::vehicle::base::VerticalBase;
 use crate::vehicle::full::FullVehicleModel;
 use crate::vehicle::powertrain::PowertrainModel;
+use crate::vehicle::switchable::SwitchableFull;
 
 /// The vertical engine force of eq. (11) (paper x axis, upward).
 pub fn vertical_engine_force(cfg: &Config) -> OrderCoeffs<f64> {
@@ -109,4 +111,26 @@ pub fn full_model(
         }
         None => Ok(m),
     }
+}
+
+/// Model No. 1 on switchable mounts: [`full_model`] with every hydraulic
+/// mount's second track after `switch` (its ratios on the mount's own `I_i`,
+/// `R_i` before the design), the valves commanded closed.
+pub fn switchable_full_model(
+    cfg: &Config,
+    design: &dyn Design<f64>,
+    switch: &SwitchConfig,
+    scenario: &Scenario,
+) -> Result<SwitchableFull, HemoptError> {
+    let m = full_model(cfg, design, scenario)?;
+    let shared = cfg.hem.params()?;
+    let mounts = &cfg.vehicle.powertrain.mounts;
+    let mut tracks = [None; crate::vehicle::MOUNTS];
+    for (i, (slot, mc)) in tracks.iter_mut().zip(mounts).enumerate() {
+        if mc.hydraulic {
+            let own = mc.fluid(i, &shared).map_err(HemoptError::Vehicle)?;
+            *slot = Some(switch.track(&own)?);
+        }
+    }
+    Ok(SwitchableFull::new(m, tracks))
 }

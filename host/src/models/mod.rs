@@ -12,13 +12,16 @@
 //!   duties' `W_k` RMS, the mounts' motion) in one pass; [`stream`]: its time
 //!   series, one [`Sample`] per output sample ([`sample`]);
 //! - [`base`]: model No. 1's body on a road, recorded, the base of models No. 2
-//!   and No. 3 there.
+//!   and No. 3 there;
+//! - [`switched`]: model No. 1 on switchable mounts with the valve's controller
+//!   in the loop, its measures and the switch's transient.
 
 pub mod base;
 pub mod build;
 pub mod integrator;
 pub mod measures;
 pub mod sample;
+pub mod switched;
 
 use hemopt_core::hem::Design;
 use hemopt_core::objective::{simulate_sampled, Model, Window};

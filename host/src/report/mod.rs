@@ -19,6 +19,8 @@
 //!   stiffness of its designs, the report) and, in [`duty_models`], the paper's
 //!   question under every duty;
 //! - [`fidelity`]: the multi-fidelity study (JSON, CSV, SVG, Markdown);
+//! - [`switchable`]: the switchable mount against the best passive one (JSON,
+//!   SVG, Markdown);
 //! - [`simulation`]: what `hemopt simulate` prints;
 //! - [`studies`]: what the study commands and `reproduce` print (a typed
 //!   summary and its text);
@@ -42,6 +44,7 @@ pub mod modes;
 pub mod optimization;
 pub mod simulation;
 pub mod studies;
+pub mod switchable;
 pub mod table1;
 
 use crate::config::Config;

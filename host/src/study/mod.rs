@@ -4,7 +4,8 @@
 //! (Section V, [`runup`]); beyond the paper, every duty of the mount at once
 //! ([`duty`]) and the paper's question under every duty ([`duty_models`]); the
 //! multi-fidelity strategy and its comparison with plain DTS and the transfer
-//! ([`fidelity`]); the stages of a reproduction side by side on one pool,
+//! ([`fidelity`]); the switchable mount against the best passive one
+//! ([`switchable`]); the stages of a reproduction side by side on one pool,
 //! metered ([`stages`]). What a search minimizes is a [`Plan`]
 //! (`crate::plan`); every search runs through `crate::search`. Table I and the
 //! whole reproduction are `reproduce`.
@@ -18,6 +19,7 @@ pub mod params;
 pub mod runup;
 pub mod stages;
 pub mod steady;
+pub mod switchable;
 
 pub use crate::plan::{Evaluation, ObjectiveKind, Through};
 pub use params::{

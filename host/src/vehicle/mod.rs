@@ -5,6 +5,8 @@
 //! - [`full`]: model No. 1, the 13-DOF vehicle: the engine on three HEMs on a body
 //!   that heaves, rolls and pitches on four suspensions and wheels (eqs. (12)–(31)),
 //!   on a still ground or on a road ([`crate::road`]);
+//! - [`switchable`]: model No. 1 on switchable mounts (the core's second track
+//!   and valve in every hydraulic mount) and its structured solve;
 //! - [`base`]: model No. 2 on a base moving as model No. 1's body on a road,
 //!   and the maps that carry the body's motion to models No. 2 and No. 3;
 //! - [`config`]: the mechanical data (masses, inertias, mount positions and rubber,
@@ -60,6 +62,7 @@ pub mod powertrain;
 mod schur;
 pub mod solve;
 pub mod structure;
+pub mod switchable;
 
 use hemopt_core::hem::HEM_STATES;
 

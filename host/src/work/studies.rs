@@ -12,6 +12,7 @@ use crate::scenario::{Duty, Scenario};
 use crate::study::duty::DutySettings;
 use crate::study::fidelity::FidelityOptions;
 use crate::study::optimization::OptimizeOptions;
+use crate::study::switchable::SwitchSettings;
 
 /// `n` evaluations of `objective` in `kind` under `cfg` with their plan's
 /// references: each of the plan's scenarios run `n + 1` times (the baseline's
@@ -168,4 +169,23 @@ pub fn reproduce(cfg: &Config) -> Result<Work, HemoptError> {
         w = w.plus(evaluations(cfg, kind, ObjectiveKind::Paper, b)?);
     }
     Ok(w)
+}
+
+/// `hemopt study switchable` under `cfg` (already `--quick` where asked): the
+/// passive two-duty search in model No. 1 with its plan's references, then the
+/// switchable search, each evaluation its run-up, idle, road and drive-away
+/// (counted as model No. 1's: the tracks add six states to its 47), and the
+/// two designs' drive-aways once more.
+pub fn switchable_study(cfg: &Config, s: &SwitchSettings) -> Result<Work, HemoptError> {
+    let b = s.budget as f64;
+    let passive = evaluations(cfg, ModelKind::Full, ObjectiveKind::TwoDuty, b)?;
+    let drive = Scenario::drive_away(cfg)?;
+    let r = PlanRuns::new(cfg, ObjectiveKind::TwoDuty)?;
+    let mut each: Vec<(&Scenario, f64)> = r
+        .per_evaluation()
+        .into_iter()
+        .map(|sc| (sc, b + 1.0))
+        .collect();
+    each.push((&drive, b + 3.0));
+    Ok(passive.plus(runs(cfg, ModelKind::Full, &each)))
 }

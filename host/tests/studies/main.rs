@@ -11,4 +11,5 @@ mod dts_driver;
 mod fidelity;
 mod fit_roundtrip;
 mod study_duty;
+mod switchable;
 mod two_duty;

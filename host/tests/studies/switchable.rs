@@ -1,0 +1,93 @@
+//! Model No. 1 on switchable mounts (`docs/model.md` §24) and `hemopt study
+//! switchable`: sealed, it is model No. 1 bit for bit at a fixed step; in the
+//! drive-away the controller opens the valve at idle and closes it where the
+//! engine speed crosses the band; the quick study writes its JSON.
+
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use hemopt::config::{Config, SwitchConfig};
+use hemopt::models::build::{full_model, switchable_full_model};
+use hemopt::models::switched;
+use hemopt::scenario::Scenario;
+use hemopt::vehicle::full::FULL_STATES;
+use hemopt::vehicle::switchable::{SwitchableFullSolve, SWITCHABLE_FULL_STATES};
+use hemopt::vehicle::VehicleSolve;
+use hemopt_core::objective::Model;
+use hemopt_core::ode::{Integrator, Rosenbrock, RosenbrockMethod, StepMode};
+
+#[test]
+fn sealed_the_switchable_model_one_is_model_one_to_the_last_bit() {
+    let cfg = Config::default();
+    let space = cfg.design_space().unwrap();
+    let design = space.point("design", &[0.8, 1.3, 0.7, 1.2, 0.9]).unwrap();
+    let sc = Scenario::run_up(&cfg).unwrap();
+    let plain = full_model(&cfg, &design, &sc).unwrap();
+    let sw = switchable_full_model(&cfg, &design, &SwitchConfig::default(), &sc).unwrap();
+    let h = 2e-5;
+    let mut a = Rosenbrock::new(
+        RosenbrockMethod::Ros23,
+        StepMode::Fixed(h),
+        VehicleSolve::default(),
+    );
+    let mut b = Rosenbrock::new(
+        RosenbrockMethod::Ros23,
+        StepMode::Fixed(h),
+        SwitchableFullSolve::default(),
+    );
+    let (mut ta, mut ya) = (0.0, [0.0; FULL_STATES]);
+    let (mut tb, mut yb) = (0.0, [0.0; SWITCHABLE_FULL_STATES]);
+    for k in 1..=200 {
+        let t = f64::from(k) * 5e-4;
+        a.advance(&plain, &mut ta, &mut ya, t).unwrap();
+        b.advance(&sw, &mut tb, &mut yb, t).unwrap();
+        for i in 0..FULL_STATES {
+            assert_eq!(ya[i].to_bits(), yb[i].to_bits(), "t = {t}, state {i}");
+        }
+        assert!(yb[FULL_STATES..].iter().all(|&v| v == 0.0));
+        assert_eq!(plain.output(t, &ya).to_bits(), sw.output(t, &yb).to_bits());
+    }
+    // The engine moved: the comparison is not of zeros.
+    assert!(ya[0].abs() > 1e-7, "{}", ya[0]);
+}
+
+#[test]
+fn in_the_drive_away_the_valve_opens_at_idle_and_closes_in_the_band() {
+    let cfg = Config::default();
+    let space = cfg.design_space().unwrap();
+    let base = space.baseline();
+    let sc = Scenario::drive_away(&cfg).unwrap();
+    let sw = SwitchConfig::default();
+    let run = switched::run(&cfg, &base, &sw, &sc, None).unwrap();
+    let sealed = SwitchConfig {
+        open_below_rpm: 0.0,
+        ..sw
+    };
+    let never = switched::run(&cfg, &base, &sealed, &sc, None).unwrap();
+    let passive =
+        hemopt::models::measure(&cfg, hemopt::models::ModelKind::Full, &base, &sc).unwrap();
+    println!(
+        "drive-away, baseline: switched W_k RMS {:.5} m/s², peak {:.5}, transient {:.5}, changes {:?}; \
+         sealed {:.6} / {:.6}; passive {:.6} / {:.6}",
+        run.measures.wk_rms,
+        run.measures.wk_peak,
+        run.transient_peak_m_s2,
+        run.changes,
+        never.measures.wk_rms,
+        never.measures.wk_peak,
+        passive.wk_rms,
+        passive.wk_peak
+    );
+    assert!(never.changes.is_empty());
+    // Idle 2 s at 800 rpm, then 800 + 600 (t − 2) rpm: at or above 1000 rpm from
+    // t = 2 + 1/3 s, the control period after it 2.34 s.
+    assert_eq!(run.changes.len(), 2, "{:?}", run.changes);
+    assert_eq!(run.changes[0], (0.0, true));
+    assert!((run.changes[1].0 - 2.34).abs() < 1e-9 && !run.changes[1].1);
+    assert!(run.transient_peak_m_s2 > 0.0);
+    // Sealed, the same model as the passive one, integrated with the same
+    // tolerances (the error norm's mean over 53 states instead of 47 steps
+    // differently): equal to the integration's accuracy.
+    let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+    assert!(rel(never.measures.wk_rms, passive.wk_rms) < 1e-4);
+    assert!(rel(never.measures.objective, passive.objective) < 1e-4);
+}
