@@ -50,7 +50,7 @@
 //!   and measured work side by side;
 //! - [`vehicle`]: models No. 1 and No. 2, one [`vehicle::VehicleModel`] type
 //!   (structure, dynamics, analytic Jacobian and the structured Rosenbrock solve;
-//!   model No. 2 on a moving base);
+//!   model No. 2 on a moving base; model No. 1 on switchable mounts);
 //! - [`error`]: the host's error type, exit statuses and messages in the user's terms;
 //! - [`output`], [`plot`]: output files checked (never over an input, nor over a
 //!   file hemopt did not write without `--force`), locked, staged and published
@@ -61,11 +61,13 @@
 //! - [`search`]: the one search executor (the core's DTS over a counted problem,
 //!   parallel batches, incumbent, first failure kept);
 //! - [`config`]: the TOML configuration over the built-in defaults, validated;
-//! - [`scenario`]: what a model runs under (a duty or a driven run), built once;
+//! - [`scenario`]: what a model runs under (a duty, a driven run or the
+//!   drive-away), built once;
 //! - [`fit`], [`dtsbench`]: mount parameters fitted to measured dynamic stiffness;
 //!   DTS on the classical test functions;
 //! - [`models`]: the model registry — configuration × model × design × scenario →
-//!   a running model with its integrator, its measures and its time series;
+//!   a running model with its integrator, its measures and its time series
+//!   (model No. 1 on switchable mounts with the valve's controller in the loop);
 //! - [`design`], [`modes`]: designs in the user's terms (each variable named,
 //!   with its physical value and unit, and the bound a search ran into); the
 //!   undamped and damped modes of the linearized vehicle models and their
@@ -73,8 +75,9 @@
 //! - [`plan`]: what a search minimizes in one model (the paper's or the
 //!   two-duty objective) with its scenarios and the baseline's references;
 //! - [`study`], [`reproduce`]: the paper's parameter study, optimizations (of
-//!   one model, or multi-fidelity through a cheap one), the duty study, Table I
-//!   and Fig. 4 (computation only);
+//!   one model, or multi-fidelity through a cheap one), the duty study, the
+//!   switchable mount against the passive one, Table I and Fig. 4 (computation
+//!   only);
 //! - [`assess`], [`batch`], [`work`]: one design against the baseline; many
 //!   designs at once; the work of a run, estimated from its plans' scenarios;
 //! - [`report`]: Markdown/CSV/JSON/SVG rendering of every document and what each

@@ -22,7 +22,7 @@ pub struct SwitchConfig {
     /// Resistance of the fully open valve `R_v0` (N·s/m⁵), allowed (0, 1e14].
     pub r_v: f64,
     /// Time constant of the valve's opening `τ_v` (s), allowed (0, 10].
-    pub tau_v_s: f64,
+    pub tau_v: f64,
     /// The valve opens at or below this engine speed (rpm), allowed [0, 20000].
     pub open_below_rpm: f64,
     /// It closes at or above `open_below_rpm` plus this (rpm), allowed [0, 5000].
@@ -66,7 +66,7 @@ impl Default for SwitchConfig {
             i_ratio: i_s / base.i_i,
             r_ratio: r_s / base.r_i,
             r_v,
-            tau_v_s: tau_v,
+            tau_v,
             open_below_rpm: s.open_below_rpm,
             hysteresis_rpm: s.hysteresis_rpm,
             dwell_s: s.dwell_s,
@@ -108,7 +108,7 @@ impl SwitchConfig {
             i_s: self.i_ratio * raw.i_i,
             r_s: self.r_ratio * raw.r_i,
             r_v: self.r_v,
-            tau_v: self.tau_v_s,
+            tau_v: self.tau_v,
         })
     }
 
@@ -118,7 +118,7 @@ impl SwitchConfig {
         ParamError::check("switch.i_ratio", self.i_ratio, 0.0, 100.0, true)?;
         ParamError::check("switch.r_ratio", self.r_ratio, 0.0, 100.0, false)?;
         ParamError::check("switch.r_v", self.r_v, 0.0, 1e14, true)?;
-        ParamError::check("switch.tau_v_s", self.tau_v_s, 0.0, 10.0, true)?;
+        ParamError::check("switch.tau_v", self.tau_v, 0.0, 10.0, true)?;
         hemopt_core::control::SwitchController::<f64>::new(&self.schedule())?;
         ParamError::check("switch.drive_idle_s", self.drive_idle_s, 0.0, 60.0, true)?;
         ParamError::check("switch.drive_ramp_s", self.drive_ramp_s, 0.0, 60.0, true)?;

@@ -183,7 +183,7 @@ fn markdown(cfg: &Config, s: &SwitchStudy, command: &str) -> String {
         s.evaluations[1],
         s.termination[1],
         s.switchable_simulated,
-        sw.tau_v_s,
+        sw.tau_v,
         sw.r_v,
         sw.hysteresis_rpm,
         sw.dwell_s,

@@ -349,7 +349,7 @@ pub fn switchable_study(
         ("hysteresis_rpm", s.hysteresis_rpm),
         ("dwell_s", s.dwell_s),
         ("period_s", s.period_s),
-        ("valve_time_constant_s", best_switch.tau_v_s),
+        ("valve_time_constant_s", best_switch.tau_v),
     ]
     .into_iter()
     .map(|(k, v)| (k.to_string(), v))

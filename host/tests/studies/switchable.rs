@@ -91,3 +91,67 @@ fn in_the_drive_away_the_valve_opens_at_idle_and_closes_in_the_band() {
     assert!(rel(never.measures.wk_rms, passive.wk_rms) < 1e-4);
     assert!(rel(never.measures.objective, passive.objective) < 1e-4);
 }
+
+#[test]
+fn the_quick_switchable_study_writes_its_two_rows_within_the_constraints() {
+    use crate::common::{hemopt, stderr};
+    let dir = tempfile::tempdir().unwrap();
+    let out = hemopt(
+        dir.path(),
+        &["study", "switchable", "--quick", "--out", "sw", "--json"],
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = std::fs::read_to_string(dir.path().join("sw/switchable.json")).unwrap();
+    let json: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let top: Vec<&String> = json.as_object().unwrap().keys().collect();
+    assert_eq!(top, ["rows"]);
+    let rows = json["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 2);
+    let keys = [
+        "design",
+        "idle_improvement_percent",
+        "ratios",
+        "road_improvement_percent",
+        "runup_improvement_percent",
+        "schedule",
+        "switch_transient_peak_m_s2",
+    ];
+    for r in rows {
+        let k: Vec<&String> = r.as_object().unwrap().keys().collect();
+        assert_eq!(k, keys, "{r}");
+    }
+    let (p, s) = (&rows[0], &rows[1]);
+    assert_eq!(p["design"], "passive");
+    assert_eq!(s["design"], "switchable");
+    let f = |r: &serde_json::Value, k: &str| r[k].as_f64().unwrap();
+    // The two-duty constraint: neither low-speed duty worse than the baseline.
+    for r in [p, s] {
+        assert!(f(r, "idle_improvement_percent") >= 0.0, "{r}");
+        assert!(f(r, "road_improvement_percent") >= 0.0, "{r}");
+    }
+    // The switchable search starts from the passive design (the valve never
+    // open) as its incumbent: its run-up is no worse, but for the integration's
+    // difference between the 47- and the 53-state runs.
+    assert!(
+        f(s, "runup_improvement_percent") >= f(p, "runup_improvement_percent") - 1e-2,
+        "{p} {s}"
+    );
+    // Its transient is within the passive design's largest seat acceleration.
+    assert!(f(s, "switch_transient_peak_m_s2") <= f(p, "switch_transient_peak_m_s2"));
+    assert_eq!(p["ratios"].as_object().unwrap().len(), 5);
+    assert_eq!(s["ratios"].as_object().unwrap().len(), 7);
+    assert!(p["schedule"].as_object().unwrap().is_empty());
+    let sched = s["schedule"].as_object().unwrap();
+    let open = sched["open_below_rpm"].as_f64().unwrap();
+    assert!((700.0..=1500.0).contains(&open), "{open}");
+    assert_eq!(
+        sched["close_above_rpm"].as_f64().unwrap(),
+        open + sched["hysteresis_rpm"].as_f64().unwrap()
+    );
+    for name in ["switchable.svg", "report.md", "manifest.json"] {
+        assert!(dir.path().join("sw").join(name).is_file(), "{name}");
+    }
+    // The summary on stdout carries the same rows.
+    let summary: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(summary["rows"], json["rows"]);
+}
