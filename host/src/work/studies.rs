@@ -171,11 +171,19 @@ pub fn reproduce(cfg: &Config) -> Result<Work, HemoptError> {
     Ok(w)
 }
 
+/// A run of model No. 1 on switchable mounts with the controller in the loop
+/// over model No. 1's of the same scenario: measured 1.2–1.9× in CPU time
+/// (1.0–1.3× the steps, each dearer by the six track states, the three borders
+/// and the control instants; the baseline design and track, the quick study's
+/// four scenarios, `steps_of_switched_runs_against_model_one_s` in
+/// `host/tests/studies/switchable.rs`).
+pub const SWITCHED_RUN_FACTOR: f64 = 2.0;
+
 /// `hemopt study switchable` under `cfg` (already `--quick` where asked): the
 /// passive two-duty search in model No. 1 with its plan's references, then the
 /// switchable search, each evaluation its run-up, idle, road and drive-away
-/// (counted as model No. 1's: the tracks add six states to its 47), and the
-/// two designs' drive-aways once more.
+/// (counted as model No. 1's runs times [`SWITCHED_RUN_FACTOR`]), and the two
+/// designs' drive-aways once more.
 pub fn switchable_study(cfg: &Config, s: &SwitchSettings) -> Result<Work, HemoptError> {
     let b = s.budget as f64;
     let passive = evaluations(cfg, ModelKind::Full, ObjectiveKind::TwoDuty, b)?;
@@ -187,5 +195,5 @@ pub fn switchable_study(cfg: &Config, s: &SwitchSettings) -> Result<Work, Hemopt
         .map(|sc| (sc, b + 1.0))
         .collect();
     each.push((&drive, b + 3.0));
-    Ok(passive.plus(runs(cfg, ModelKind::Full, &each)))
+    Ok(passive.plus(runs(cfg, ModelKind::Full, &each).times(SWITCHED_RUN_FACTOR)))
 }

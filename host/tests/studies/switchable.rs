@@ -155,3 +155,44 @@ fn the_quick_switchable_study_writes_its_two_rows_within_the_constraints() {
     let summary: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(summary["rows"], json["rows"]);
 }
+
+/// The study's work estimate counts a switched run as model No. 1's times
+/// `SWITCHED_RUN_FACTOR`: in steps (rejected included) it is not below what the
+/// switched runs take, in the quick study's four scenarios.
+#[test]
+fn steps_of_switched_runs_against_model_one_s() {
+    let cfg = hemopt::study::switchable::quick_config(&Config::default()).unwrap();
+    let base = cfg.design_space().unwrap().baseline();
+    let sw = SwitchConfig::default();
+    for sc in [
+        Scenario::run_up(&cfg).unwrap(),
+        Scenario::new(&cfg, hemopt::scenario::Duty::Idle).unwrap(),
+        Scenario::new(&cfg, hemopt::scenario::Duty::Road).unwrap(),
+        Scenario::drive_away(&cfg).unwrap(),
+    ] {
+        let t0 = std::time::Instant::now();
+        let a = switched::run(&cfg, &base, &sw, &sc, None).unwrap();
+        let ta = t0.elapsed().as_secs_f64();
+        let t0 = std::time::Instant::now();
+        let b = hemopt::models::measure(&cfg, hemopt::models::ModelKind::Full, &base, &sc).unwrap();
+        let tb = t0.elapsed().as_secs_f64();
+        let w = hemopt::work::scenario_runs(&cfg, hemopt::models::ModelKind::Full, &sc, 1.0);
+        println!(
+            "{}: switched {} steps {:.3} s, changes {:?}; model 1 {} steps {:.3} s; estimate {} steps",
+            sc.name(),
+            a.measures.stats.steps + a.measures.stats.rejected,
+            ta,
+            a.changes,
+            b.stats.steps + b.stats.rejected,
+            tb,
+            w.steps
+        );
+        let measured = (a.measures.stats.steps + a.measures.stats.rejected) as f64;
+        let estimate = w.steps * hemopt::work::SWITCHED_RUN_FACTOR;
+        assert!(
+            estimate >= measured,
+            "{}: {estimate} < {measured}",
+            sc.name()
+        );
+    }
+}
