@@ -225,8 +225,38 @@ fn markdown(cfg: &Config, s: &SwitchStudy, command: &str) -> String {
     }
     let _ = writeln!(m);
     if let Some(r) = s.rows.iter().find(|r| r.design == "switchable") {
-        let sched: Vec<String> = r.schedule.iter().map(|(k, v)| format!("{k} {v}")).collect();
+        let sched: Vec<String> = r
+            .schedule
+            .iter()
+            .map(|(k, v)| {
+                if k.ends_with("rpm") {
+                    format!("{k} {v:.1}")
+                } else {
+                    format!("{k} {v}")
+                }
+            })
+            .collect();
         let _ = writeln!(m, "Schedule found: {}.\n", sched.join(", "));
+        let open = r.schedule.get("open_below_rpm").copied().unwrap_or(0.0);
+        let close = r.schedule.get("close_above_rpm").copied().unwrap_or(0.0);
+        let start = cfg.run_up.rpm_start;
+        let _ = writeln!(
+            m,
+            "{}\n",
+            if start <= open {
+                format!(
+                    "The run-up starts at {start} rpm, at or below the opening speed: its valve \
+                     opens at once and closes at the first control instant at or above \
+                     {close:.1} rpm, so the run-up's figure includes the soft mount below that \
+                     speed and the switch."
+                )
+            } else {
+                format!(
+                    "The run-up starts at {start} rpm, above the opening speed: its valve stays \
+                     closed throughout."
+                )
+            }
+        );
     }
     let changes: Vec<String> = s
         .switchable

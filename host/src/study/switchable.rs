@@ -62,15 +62,12 @@ impl SwitchSettings {
 /// The configuration of a quick look: the duty study's quick one, and a
 /// drive-away of 1 s of idle (from 0.5 s), 1 s of ramp and 0.5 s held.
 pub fn quick_config(cfg: &Config) -> Result<Config, HemoptError> {
-    let mut c = super::duty::quick_config(cfg)?;
-    let mut s = c.switch();
+    let mut s = cfg.switch();
     s.drive_settle_s = s.drive_settle_s.min(0.5);
     s.drive_idle_s = s.drive_idle_s.min(1.0);
     s.drive_ramp_s = s.drive_ramp_s.min(1.0);
     s.drive_hold_s = s.drive_hold_s.min(0.5);
-    c.switch = Some(s);
-    c.validate()?;
-    Ok(c)
+    super::duty::quick_config(cfg)?.edited(|c| c.switch = Some(s))
 }
 
 /// One switchable design under every duty.
