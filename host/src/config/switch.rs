@@ -137,3 +137,30 @@ impl SwitchConfig {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_built_in_switch_is_valid_and_is_the_core_s_track_at_the_baseline() {
+        let s = SwitchConfig::default();
+        assert!(s.validate(800.0).is_ok());
+        let hem = HemParams::new(HemRaw::<f64>::baseline());
+        let track = hem.ok().and_then(|h| s.track(&h).ok());
+        let raw = track.map(|t| *t.raw());
+        let core = TrackRaw::<f64>::baseline();
+        let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+        assert!(raw.is_some_and(|r| rel(r.i_s, core.i_s) < 1e-15
+            && rel(r.r_s, core.r_s) < 1e-15
+            && r.r_v == core.r_v
+            && r.tau_v == core.tau_v));
+        assert_eq!(s.schedule(), Schedule::baseline());
+        // A drive-away that ends below idle is refused, named.
+        let low = SwitchConfig {
+            drive_rpm: 700.0,
+            ..s
+        };
+        assert!(matches!(low.validate(800.0), Err(e) if e.field == "switch.drive_rpm"));
+    }
+}
