@@ -196,3 +196,33 @@ fn steps_of_switched_runs_against_model_one_s() {
         );
     }
 }
+
+#[test]
+fn a_bad_switch_table_is_refused_named_before_anything_is_written() {
+    use crate::common::{hemopt, stderr};
+    let dir = tempfile::tempdir().unwrap();
+    for (toml, field) in [
+        ("[switch]\ntau_v = -1\n", "switch.tau_v"),
+        ("[switch]\ndrive_rpm = 700\n", "switch.drive_rpm"),
+        ("[switch]\nopen_below_rpm = 1e9\n", "switch.open_below_rpm"),
+    ] {
+        std::fs::write(dir.path().join("bad.toml"), toml).unwrap();
+        let out = hemopt(
+            dir.path(),
+            &[
+                "--config",
+                "bad.toml",
+                "study",
+                "switchable",
+                "--quick",
+                "--out",
+                "sw",
+            ],
+        );
+        let err = stderr(&out);
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(err.contains(field), "{field}: {err}");
+        assert!(!dir.path().join("sw").exists());
+    }
+}
