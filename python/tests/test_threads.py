@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import _thread
+import signal
 import threading
 import time
 
@@ -68,6 +69,10 @@ def test_the_main_thread_runs_python_while_evaluate_works_in_another():
 def test_ctrl_c_stops_a_long_evaluate():
     # 2000 designs of the full run-up: minutes of work. Ctrl-C (simulated
     # with interrupt_main, as the terminal's SIGINT is) after 0.3 s.
+    # Python's own SIGINT handler, as in a terminal: a process started with
+    # SIGINT ignored (a background job of a shell without job control) has
+    # none, and interrupt_main then does nothing.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     cfg = hemopt.Config.default()
     designs = np.tile(PAPER_G, (2000, 1))
     timer = threading.Timer(0.3, _thread.interrupt_main)
@@ -81,6 +86,7 @@ def test_ctrl_c_stops_a_long_evaluate():
         raise AssertionError("the batch ran to its end")
     finally:
         timer.cancel()
+        signal.signal(signal.SIGINT, previous)
     # Stopped between designs: within a few designs' time of the signal, far
     # from the minutes of the whole batch.
     assert elapsed < 20, elapsed
