@@ -17,7 +17,10 @@
 //!   periods where the trace crosses the switching band's edges; in lock step
 //!   with model No. 3 on the switchable mount as the host's plant (`switch-loop`,
 //!   over named pipes and semihosting), its commands and the plant's forces equal
-//!   the host-only loop's bit for bit;
+//!   the host-only loop's bit for bit; in lock step with model No. 1 on
+//!   switchable mounts through a short drive-away (`full_loop`), its commands
+//!   equal the host's `f32` controller's in every period and the seat's
+//!   acceleration equals the host-only loop's bit for bit;
 //! - every budget of `firmware-sim/budgets.toml`.
 //!
 //! A missing QEMU or thumb target is installed (`apt-get`, `rustup`); if that fails
@@ -32,6 +35,8 @@ use std::process::Command;
 use std::sync::OnceLock;
 
 mod common;
+#[path = "firmware_qemu/full_loop.rs"]
+mod full_loop;
 
 use common::reference_config;
 use hemopt::config::Config;
@@ -221,6 +226,9 @@ struct Firmware {
     switch_control: Run,
     /// `switch-loop` in lock step with the host's plant, and what it printed.
     switch_loop: (switching::LoopRun, Run),
+    /// `switch-loop` in lock step with model No. 1, the host-only loop, and
+    /// what the firmware printed.
+    switch_loop_full: (full_loop::FullLoop, full_loop::FullLoop, Run),
 }
 
 fn firmware() -> &'static Firmware {
@@ -234,6 +242,7 @@ fn firmware() -> &'static Firmware {
             integrators: run(&dir.join("integrators")),
             switch_control: run(&dir.join("switch-control")),
             switch_loop: switch_loop_on_board(&dir.join("switch-loop")),
+            switch_loop_full: full_loop::on_board(&dir.join("switch-loop")),
             dir,
         }
     })
@@ -624,13 +633,27 @@ fn the_valve_controller_on_board_writes_the_host_s_commands() {
     );
 }
 
-/// Run `switch-loop` in lock step with the host's plant: two named pipes in a
-/// fresh directory, QEMU started in it, the plant loop writing speed and
-/// acceleration and reading the command each period. Returns the loop and the
-/// firmware's output.
+/// Run `switch-loop` in lock step with model No. 3 on the switchable mount
+/// ([`switching::plant_loop`]). Returns the loop and the firmware's output.
 fn switch_loop_on_board(elf: &Path) -> (switching::LoopRun, Run) {
+    lock_step(elf, "single", switching::LOOP_PERIODS, |ask| {
+        switching::plant_loop(|k, rpm, accel| ask(k, rpm, accel)).unwrap()
+    })
+}
+
+/// Run `switch-loop` in lock step with a plant on the host: two named pipes in a
+/// fresh directory (named by `tag`), QEMU started in it, the period count
+/// `periods` written, then `plant` run with `ask`, which writes a period's speed
+/// and acceleration and reads the command back. Returns what `plant` gave and
+/// the firmware's output.
+fn lock_step<T>(
+    elf: &Path,
+    tag: &str,
+    periods: u32,
+    plant: impl FnOnce(&mut dyn FnMut(u32, f32, f32) -> bool) -> T,
+) -> (T, Run) {
     use std::io::{Read, Write};
-    let dir = std::env::temp_dir().join(format!("hemopt-switch-loop-{}", std::process::id()));
+    let dir = std::env::temp_dir().join(format!("hemopt-switch-loop-{tag}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     let (to_fw, from_fw) = (dir.join("plant.out"), dir.join("plant.in"));
@@ -667,9 +690,8 @@ fn switch_loop_on_board(elf: &Path) -> (switching::LoopRun, Run) {
         .open(&to_fw)
         .unwrap();
     let mut rx = std::fs::File::open(&from_fw).unwrap();
-    tx.write_all(&switching::LOOP_PERIODS.to_le_bytes())
-        .unwrap();
-    let run = switching::plant_loop(|k, rpm, accel| {
+    tx.write_all(&periods.to_le_bytes()).unwrap();
+    let out = plant(&mut |k, rpm, accel| {
         let mut msg = [0u8; 8];
         msg[..4].copy_from_slice(&rpm.to_le_bytes());
         msg[4..].copy_from_slice(&accel.to_le_bytes());
@@ -679,12 +701,11 @@ fn switch_loop_on_board(elf: &Path) -> (switching::LoopRun, Run) {
         rx.read_exact(&mut c)
             .unwrap_or_else(|e| panic!("period {k}: no command from the firmware: {e}"));
         c[0] == 1
-    })
-    .unwrap();
+    });
     drop((tx, rx));
-    let out = watchdog.join().expect("watchdog");
+    let printed = watchdog.join().expect("watchdog");
     let _ = std::fs::remove_dir_all(&dir);
-    (run, parse_run(elf, out))
+    (out, parse_run(elf, printed))
 }
 
 #[test]
@@ -736,6 +757,59 @@ fn the_valve_controller_in_lock_step_with_the_host_plant_equals_the_host_only_lo
     );
 }
 
+#[test]
+fn the_valve_controller_in_lock_step_with_model_one_equals_the_host_only_loop() {
+    let (board, host, printed) = &firmware().switch_loop_full;
+    // The firmware's schedule is the one the host loop configures.
+    assert_eq!(full_loop::config().switch().schedule(), switching::SCHEDULE);
+    assert_eq!(board.commands.len(), host.commands.len(), "control periods");
+    for (k, (a, b)) in board.commands.iter().zip(&host.commands).enumerate() {
+        assert_eq!(a, b, "period {k}: command on board against the host's f32");
+    }
+    // Same commands, same f64 plant on the same host: the seat's acceleration,
+    // the signal the controller reads, is the host-only loop's bit for bit
+    // (which holds it within 1e-6 m/s² too, absolute or relative).
+    assert_eq!(board.seat_m_s2.len(), host.seat_m_s2.len(), "samples");
+    for (i, (a, b)) in board.seat_m_s2.iter().zip(&host.seat_m_s2).enumerate() {
+        assert_eq!(a.to_bits(), b.to_bits(), "sample {i}: seat {a} vs {b} m/s²");
+    }
+    assert_eq!(board.run, host.run);
+    assert_eq!(
+        parse_changes(printed.get("loop.changes")),
+        host.changes(),
+        "what the firmware says it wrote"
+    );
+    assert_eq!(printed.int("loop.periods"), host.commands.len() as u64);
+    // Opened at idle, closed at the first period at or above 1000 rpm:
+    // 800 + 1200 (t − 0.5)/0.5 ≥ 1000 from t = 0.5833 s, period 59.
+    assert_eq!(host.changes(), [(0, true), (59, false)]);
+    // The loop carries a signal, not zeros.
+    let peak = host.seat_m_s2.iter().fold(0.0f64, |m, a| m.max(a.abs()));
+    assert!(peak > 1e-3, "peak seat acceleration {peak} m/s²");
+    // The core's controller in f64 (the study's loop) decides the same here.
+    let f64_run = full_loop::closed_loop(&mut {
+        let mut c =
+            hemopt_core::control::SwitchController::<f64>::new(&switching::SCHEDULE).unwrap();
+        move |rpm, accel| c.step(rpm, accel)
+    });
+    assert_eq!(
+        f64_run.commands, host.commands,
+        "f64 against f32 controller"
+    );
+    println!(
+        "lock step with model No. 1: {} periods, {} samples, changes {:?}, peak |seat| {:.4} m/s², \
+         transient {:.4} m/s² (W_k); closed loop {:.2} s on board, {:.2} s host only; stack {} B",
+        host.commands.len(),
+        host.seat_m_s2.len(),
+        host.changes(),
+        peak,
+        host.run.transient_peak_m_s2,
+        board.host_s,
+        host.host_s,
+        printed.int("stack.high_water")
+    );
+}
+
 // ---------------------------------------------------------------------------------
 // Budgets
 // ---------------------------------------------------------------------------------
@@ -776,6 +850,7 @@ fn firmware_stays_within_its_budgets() {
         ("integrators", &fw.integrators),
         ("switch-control", &fw.switch_control),
         ("switch-loop", &fw.switch_loop.1),
+        ("switch-loop", &fw.switch_loop_full.2),
     ] {
         let sizes = section_sizes(&fw.dir.join(program));
         let size = |s: &str| sizes.get(s).copied().unwrap_or(0);

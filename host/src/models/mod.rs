@@ -14,7 +14,8 @@
 //! - [`base`]: model No. 1's body on a road, recorded, the base of models No. 2
 //!   and No. 3 there;
 //! - [`switched`]: model No. 1 on switchable mounts with the valve's controller
-//!   in the loop, its measures and the switch's transient.
+//!   (or any decision, the firmware's among them) in the loop, its measures and
+//!   the switch's transient.
 
 pub mod base;
 pub mod build;

@@ -4,6 +4,12 @@
 //! [`SwitchController`] deciding the valve command once per control period from
 //! the engine speed and the seat's vertical acceleration at that instant.
 //!
+//! What decides the command is pluggable ([`run_with`]): [`run`] puts the
+//! core's controller in `f64` there; [`in_f32`] gives a decision the ECU's view,
+//! its inputs rounded to `f32` and its answer open or closed, through which the
+//! core's controller in `f32` ([`f32_controller`]) or the firmware's, in lock
+//! step over a link, closes the same loop.
+//!
 //! The run samples as every run does (the window's sample times `k/f_s`, the
 //! same [`Meter`]); the control instants `j·T` are extra stops, taken before a
 //! sample at or after them. A change of the command restarts the integrator
@@ -58,12 +64,55 @@ pub struct SwitchedRun {
 }
 
 /// Run `design` with the switchable mounts of `switch` in model No. 1 under
-/// `scenario`, the controller in the loop; every sample to `sink` when given.
+/// `scenario`, the core's controller (`f64`) in the loop; every sample to `sink`
+/// when given.
 pub fn run(
     cfg: &Config,
     design: &dyn Design<f64>,
     switch: &SwitchConfig,
     scenario: &Scenario,
+    sink: Option<&mut dyn FnMut(&SwitchedSample)>,
+) -> Result<SwitchedRun, HemoptError> {
+    let mut ctl = SwitchController::<f64>::new(&switch.schedule())?;
+    run_with(
+        cfg,
+        design,
+        switch,
+        scenario,
+        &mut |rpm, accel| ctl.step(rpm, accel),
+        sink,
+    )
+}
+
+/// A decision in the ECU's view: `decide` gets the engine speed (rpm) and the
+/// seat's vertical acceleration (m/s²) rounded to `f32` (to nearest) and answers
+/// whether the valve is open; the command is 1 or 0.
+pub fn in_f32(mut decide: impl FnMut(f32, f32) -> bool) -> impl FnMut(f64, f64) -> f64 {
+    move |rpm, accel| {
+        if decide(rpm as f32, accel as f32) {
+            1.0
+        } else {
+            0.0
+        }
+    }
+}
+
+/// The core's controller of `switch`'s schedule in `f32`, through [`in_f32`]:
+/// what the ECU runs, on the host.
+pub fn f32_controller(switch: &SwitchConfig) -> Result<impl FnMut(f64, f64) -> f64, HemoptError> {
+    let mut ctl = SwitchController::<f32>::new(&switch.schedule())?;
+    Ok(in_f32(move |rpm, accel| ctl.step(rpm, accel) == 1.0))
+}
+
+/// [`run`] with `decide` in the loop: once per control period `j·T` it gets the
+/// engine speed (rpm) and the seat's vertical acceleration (m/s²) at that
+/// instant and answers the valve command (0 closed, 1 open).
+pub fn run_with(
+    cfg: &Config,
+    design: &dyn Design<f64>,
+    switch: &SwitchConfig,
+    scenario: &Scenario,
+    decide: &mut dyn FnMut(f64, f64) -> f64,
     mut sink: Option<&mut dyn FnMut(&SwitchedSample)>,
 ) -> Result<SwitchedRun, HemoptError> {
     const N: usize = SWITCHABLE_FULL_STATES;
@@ -73,7 +122,6 @@ pub fn run(
         cfg,
         model.atol(X_REF, cfg.integrator.atol_frac),
     )?;
-    let mut ctl = SwitchController::<f64>::new(&switch.schedule())?;
     let window = *scenario.window();
     let profile = *scenario.profile();
     let engine_on = scenario.engine_on();
@@ -107,7 +155,7 @@ pub fn run(
             }
             integ.advance(&model, &mut t, &mut y, t_c).map_err(sim)?;
             let rpm = profile.rpm(t_c);
-            let c = ctl.step(rpm, model.output(t_c, &y));
+            let c = decide(rpm, model.output(t_c, &y));
             if c != model.command() {
                 add(&mut stats, integ.stats());
                 integ.reset();
