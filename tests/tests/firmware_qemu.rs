@@ -637,7 +637,7 @@ fn the_valve_controller_on_board_writes_the_host_s_commands() {
 /// ([`switching::plant_loop`]). Returns the loop and the firmware's output.
 fn switch_loop_on_board(elf: &Path) -> (switching::LoopRun, Run) {
     lock_step(elf, "single", switching::LOOP_PERIODS, |ask| {
-        switching::plant_loop(|k, rpm, accel| ask(k, rpm, accel)).unwrap()
+        switching::plant_loop(ask).unwrap()
     })
 }
 
