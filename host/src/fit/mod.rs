@@ -8,7 +8,8 @@
 //! from the periodic orbit's parameter sensitivities ([`sensitivity`]). The data
 //! come from CSV files ([`data`]) and are checked for a unit slip ([`sanity`]);
 //! [`synthetic`] makes data sets of known truth for the coverage check, and
-//! [`vehicle`] carries a fitted mount into models No. 1 and 2. `docs/model.md`
+//! [`vehicle`] carries a fitted mount into models No. 1 and 2; [`mod@starts`] draws
+//! the starts. `docs/model.md`
 //! (Fitting the mount) gives the residuals, their weights and the
 //! parameterisation.
 
@@ -16,13 +17,12 @@ pub mod data;
 pub mod lsq;
 pub mod sanity;
 pub mod sensitivity;
+pub mod starts;
 pub mod stats;
 pub mod synthetic;
 pub mod vehicle;
 
 use hemopt_core::hem::{hem_parameter, HemRaw, HEM_VALUE_NAMES};
-use rand_core::{RngCore, SeedableRng};
-use rand_xoshiro::Xoshiro256PlusPlus;
 
 use crate::dynstiff::{DynStiffPoint, DynStiffSettings};
 use crate::error::{bound, num, HemoptError};
@@ -46,24 +46,8 @@ pub const WEAK_RELATIVE_ERROR: f64 = 0.1;
 pub const STRONG_CORRELATION: f64 = 0.95;
 
 pub use sanity::{weak_direction, WeakDirection, WEAK_PAIR, WEAK_PAIR_CORRELATION};
-
-/// Starts after the first are drawn with log-ratios uniform in
-/// `[−ln SPREAD, ln SPREAD]` (within the bounds).
-pub const START_SPREAD: f64 = 2.0;
-
-/// A start reached the best fit when each of its determined parameters is
-/// within this many standard errors of the best.
-const SAME_OPTIMUM: f64 = 3.0;
-
-/// Whether the log-ratios `theta` agree with `best`'s within [`SAME_OPTIMUM`]
-/// standard errors (those the data determine).
-fn same_optimum(theta: &[f64], best: &[f64], std_theta: &[Option<f64>]) -> bool {
-    theta
-        .iter()
-        .zip(best)
-        .zip(std_theta)
-        .all(|((t, b), se)| se.is_none_or(|se| (t - b).abs() <= SAME_OPTIMUM * se))
-}
+use starts::same_optimum;
+pub use starts::{starts, START_SPREAD};
 
 /// How to fit.
 #[derive(Debug, Clone)]
@@ -271,29 +255,6 @@ fn rms(xs: impl Iterator<Item = f64>) -> f64 {
     } else {
         (s / n as f64).sqrt()
     }
-}
-
-fn uniform(rng: &mut Xoshiro256PlusPlus) -> f64 {
-    (rng.next_u64() >> 11) as f64 * (1.0 / 9_007_199_254_740_992.0)
-}
-
-/// The starting log-ratios: the configuration, then seeded draws.
-pub fn starts(n: usize, count: usize, seed: u64, half_width: f64) -> Vec<Vec<f64>> {
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
-    let spread = START_SPREAD.ln().min(0.9 * half_width);
-    (0..count.max(1))
-        .map(|k| {
-            (0..n)
-                .map(|_| {
-                    if k == 0 {
-                        0.0
-                    } else {
-                        spread * (2.0 * uniform(&mut rng) - 1.0)
-                    }
-                })
-                .collect()
-        })
-        .collect()
 }
 
 /// Fit `settings.names` of `base` to `data`.

@@ -12,14 +12,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use crate::error::HemoptError;
 use crate::modes::campbell::{label, Crossing, ORDERS};
 use crate::modes::damped::{DampedMode, Linearization};
-use crate::plot::{draw_legend, legend_height, LegendEntry, Sample, BAND_OPACITY};
-
-fn draw_err(e: impl std::fmt::Display) -> HemoptError {
-    HemoptError::Output {
-        path: "svg".into(),
-        message: e.to_string(),
-    }
-}
+use crate::plot::{draw_err, draw_legend, legend_height, LegendEntry, Sample, BAND_OPACITY};
 
 const WIDTH: u32 = 1040;
 const PANEL_HEIGHT: u32 = 520;

@@ -37,13 +37,19 @@
 //!
 //! [`check_svg_path`] is the one check of an output file name for a command
 //! that writes an SVG: anything not ending in `.svg` is refused before the work.
+//!
+//! The legend (its entries, samples and layout) is `legend.rs`; a figure that
+//! lays out its own axes (the Campbell diagram) draws it through
+//! [`draw_legend`].
 
 use std::path::Path;
 
 use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::error::HemoptError;
+
+mod legend;
+pub use legend::{draw_legend, legend_height, text_width, LegendEntry, Sample, BAND_OPACITY};
 
 /// How a series is drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -278,128 +284,12 @@ fn log_tick(v: f64) -> String {
     }
 }
 
-fn draw_err(e: impl std::fmt::Display) -> HemoptError {
+/// A drawing backend's failure as an output error of the SVG.
+pub fn draw_err(e: impl std::fmt::Display) -> HemoptError {
     HemoptError::Output {
         path: "svg".into(),
         message: e.to_string(),
     }
-}
-
-/// The sample of a legend entry.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Sample {
-    /// A solid line.
-    Line,
-    /// A dashed line.
-    Dashed,
-    /// A hollow circle.
-    Marks,
-    /// A filled circle with a dark rim.
-    Highlight,
-    /// A shaded box (a shaded range of the axes).
-    Band,
-}
-
-/// A legend entry: its sample and its text.
-#[derive(Debug, Clone, PartialEq)]
-pub struct LegendEntry {
-    /// The entry's text.
-    pub name: String,
-    /// The sample.
-    pub sample: Sample,
-    /// The sample's colour (a band's is drawn translucent, as on the axes).
-    pub color: RGBColor,
-}
-
-/// The opacity of a shaded band.
-pub const BAND_OPACITY: f64 = 0.22;
-
-/// A rough width (px) of `text` in a sans-serif face of plotters' size `font`
-/// (which the SVG gets as `font / 1.24` px): the SVG backend cannot measure
-/// text; 0.6 em a character errs wide.
-pub fn text_width(text: &str, font: f64) -> i32 {
-    (0.6 * font / 1.24 * text.chars().count() as f64).ceil() as i32
-}
-
-/// Columns and rows of a legend of `entries` in `width` px.
-fn legend_grid(entries: &[LegendEntry], width: i32) -> (usize, usize, i32) {
-    let col_w = entries
-        .iter()
-        .map(|e| text_width(&e.name, LEGEND_FONT) + 44)
-        .max()
-        .unwrap_or(0);
-    let room = (width - LEGEND_LEFT - 10).max(col_w);
-    let most = ((room / col_w.max(1)) as usize).clamp(1, entries.len().max(1));
-    // As few rows as the widest columns allow, the columns then balanced.
-    let rows = entries.len().div_ceil(most);
-    let cols = entries.len().div_ceil(rows.max(1)).max(1);
-    (cols, rows, col_w)
-}
-
-/// The height a legend of `entries` takes under the axes (px).
-pub fn legend_height(entries: &[LegendEntry], width: i32) -> u32 {
-    if entries.is_empty() {
-        return 0;
-    }
-    let (_, rows, _) = legend_grid(entries, width);
-    (rows as i32 * LEGEND_ROW + 10) as u32
-}
-
-/// Draw `entries` into `area` (its top-left at the legend's first row).
-pub fn draw_legend<DB: DrawingBackend>(
-    area: &DrawingArea<DB, plotters::coord::Shift>,
-    entries: &[LegendEntry],
-) -> Result<(), HemoptError>
-where
-    DB::ErrorType: 'static,
-{
-    let width = area.dim_in_pixel().0 as i32;
-    let (cols, _, col_w) = legend_grid(entries, width);
-    let font = ("sans-serif", LEGEND_FONT)
-        .into_font()
-        .color(&BLACK)
-        .pos(Pos::new(HPos::Left, VPos::Center));
-    for (i, e) in entries.iter().enumerate() {
-        let x = LEGEND_LEFT + (i % cols) as i32 * col_w;
-        let y = 4 + (i / cols) as i32 * LEGEND_ROW + LEGEND_ROW / 2;
-        let c = e.color;
-        match e.sample {
-            Sample::Dashed => {
-                for k in 0..3 {
-                    let x0 = x + 10 * k;
-                    area.draw(&PathElement::new(
-                        vec![(x0, y), (x0 + 6, y)],
-                        c.stroke_width(2),
-                    ))
-                    .map_err(draw_err)?;
-                }
-            }
-            Sample::Line => area
-                .draw(&PathElement::new(
-                    vec![(x, y), (x + 26, y)],
-                    c.stroke_width(2),
-                ))
-                .map_err(draw_err)?,
-            Sample::Marks => area
-                .draw(&Circle::new((x + 13, y), 4, c.stroke_width(1)))
-                .map_err(draw_err)?,
-            Sample::Highlight => {
-                area.draw(&Circle::new((x + 13, y), 6, c.filled()))
-                    .map_err(draw_err)?;
-                area.draw(&Circle::new((x + 13, y), 6, BLACK.stroke_width(1)))
-                    .map_err(draw_err)?;
-            }
-            Sample::Band => area
-                .draw(&Rectangle::new(
-                    [(x, y - 6), (x + 26, y + 6)],
-                    c.mix(BAND_OPACITY).filled(),
-                ))
-                .map_err(draw_err)?,
-        }
-        area.draw(&Text::new(e.name.clone(), (x + 34, y), font.clone()))
-            .map_err(draw_err)?;
-    }
-    Ok(())
 }
 
 /// Each series' colour: its slot, or the next of its kind.
@@ -570,147 +460,4 @@ pub fn render_svg(panels: &[Panel]) -> Result<String, HemoptError> {
 }
 
 #[cfg(test)]
-mod tests {
-    #![allow(clippy::unwrap_used)]
-    use super::*;
-
-    fn panel(log_x: bool, series: Vec<Series>) -> Panel {
-        Panel {
-            title: "t".into(),
-            x_label: "x".into(),
-            y_label: "y".into(),
-            log_x,
-            series,
-        }
-    }
-
-    #[test]
-    fn every_point_lies_inside_the_padded_axes() {
-        let pts = vec![(1.0, -2.0), (250.0, 7.0), (10.0, f64::NAN)];
-        for log in [false, true] {
-            let p = panel(log, vec![Series::marks("m", pts.clone())]);
-            let ((x0, x1), (y0, y1), is_log) = ranges(&p);
-            assert_eq!(is_log, log);
-            for &(x, y) in pts.iter().filter(|p| p.1.is_finite()) {
-                assert!(
-                    x0 < x && x < x1 && y0 < y && y < y1,
-                    "{x}, {y} in {x0}..{x1}, {y0}..{y1}"
-                );
-            }
-            // Padded by PAD of the span (of the decades on a log axis).
-            let (lo, hi) = if log {
-                (x0.log10(), x1.log10())
-            } else {
-                (x0, x1)
-            };
-            let (a, b) = if log {
-                (0.0, 250f64.log10())
-            } else {
-                (1.0, 250.0)
-            };
-            assert!(((a - lo) / (b - a) - PAD).abs() < 1e-12);
-            assert!(((hi - b) / (b - a) - PAD).abs() < 1e-12);
-        }
-        // A single point still gets a range around it.
-        let ((x0, x1), (y0, y1), _) =
-            ranges(&panel(false, vec![Series::marks("m", vec![(0.0, 5.0)])]));
-        assert!(x0 < 0.0 && x1 > 0.0 && y0 < 5.0 && y1 > 5.0);
-    }
-
-    #[test]
-    fn the_legend_is_below_the_axes_and_grows_the_panel() {
-        let one = render_svg(&[panel(
-            false,
-            vec![Series::line("a", vec![(0.0, 0.0), (1.0, 1.0)])],
-        )])
-        .unwrap();
-        let many: Vec<Series> = (0..7)
-            .map(|k| {
-                Series::line(
-                    format!("a rather long legend entry number {k}"),
-                    vec![(0.0, k as f64), (1.0, 1.0)],
-                )
-            })
-            .collect();
-        let two = render_svg(&[panel(false, many)]).unwrap();
-        let height = |svg: &str| -> u32 {
-            let h = svg.split("height=\"").nth(1).unwrap();
-            h[..h.find('"').unwrap()].parse().unwrap()
-        };
-        assert!(
-            height(&two) > height(&one) + 3 * LEGEND_ROW as u32,
-            "{} vs {}",
-            height(&two),
-            height(&one)
-        );
-        // Each entry's text lies below the axes' area.
-        for k in 0..7 {
-            let at = two.find(&format!("number {k}\n</text>")).unwrap();
-            let tag = &two[two[..at].rfind("<text").unwrap()..at];
-            let y: f64 = tag
-                .split("y=\"")
-                .nth(1)
-                .unwrap()
-                .split('"')
-                .next()
-                .unwrap()
-                .parse()
-                .unwrap();
-            assert!(y > CHART_HEIGHT as f64, "entry {k} at y = {y}");
-        }
-        // A single series has no legend: its title names it.
-        assert!(!one.contains(">\na\n</text>"));
-    }
-
-    #[test]
-    fn colours_pair_the_kth_line_with_the_kth_marks_unless_given() {
-        let s = vec![
-            Series::line("model A", vec![]),
-            Series::line("model B", vec![]),
-            Series::marks("measured A", vec![]),
-            Series::marks("measured B", vec![]),
-            Series::highlight("baseline", vec![]),
-            Series::marks("cloud", vec![]).color(GREY),
-        ];
-        let c = colors(&s);
-        assert_eq!(c[0], c[2]);
-        assert_eq!(c[1], c[3]);
-        assert_ne!(c[0], c[1]);
-        assert_eq!(c[4], PALETTE[0]);
-        assert_eq!(c[5], PALETTE[GREY]);
-    }
-
-    #[test]
-    fn grids_end_exactly_at_their_ends() {
-        let g = log_grid(1.0, 250.0, 200);
-        assert_eq!((g.len(), g[0], g[199]), (200, 1.0, 250.0));
-        assert!(g.windows(2).all(|w| w[1] > w[0]));
-        let r = (g[1] / g[0] - g[100] / g[99]).abs();
-        assert!(r < 1e-12);
-        let l = linear_grid(-1.0, 3.0, 5);
-        assert_eq!(l, [-1.0, 0.0, 1.0, 2.0, 3.0]);
-    }
-
-    #[test]
-    fn only_an_svg_file_name_passes() {
-        for ok in ["p.svg", "dir/P.SVG", "a.b.svg"] {
-            assert!(check_svg_path("--out", Path::new(ok)).is_ok(), "{ok}");
-        }
-        for bad in ["p.png", "p", "p.svg.csv", "dir/", "svg"] {
-            let e = check_svg_path("--out", Path::new(bad))
-                .unwrap_err()
-                .to_string();
-            assert!(e.contains("--out") && e.contains(".svg"), "{bad}: {e}");
-        }
-    }
-
-    #[test]
-    fn ticks_carry_the_decimals_their_spacing_needs() {
-        assert_eq!(decimals(1000.0), 0);
-        assert_eq!(decimals(1.0), 1);
-        assert_eq!(decimals(0.05), 3);
-        assert_eq!(log_tick(100.0), "100");
-        assert_eq!(log_tick(2.0), "2");
-        assert_eq!(log_tick(0.5), "0.5");
-    }
-}
+mod tests;
