@@ -139,8 +139,14 @@ fn the_default_strategy_is_plain_dts() {
         a.extend_from_slice(extra);
         json_of(&hemopt(dir.path(), &a))
     };
-    let plain = run(&[]);
-    let named = run(&["--strategy", "dts"]);
+    // The same run but for the CPU time it measured (`work.cpu_s`).
+    let without_cpu = |mut v: serde_json::Value| {
+        assert!(v["work"]["cpu_s"].as_f64().is_some_and(|c| c >= 0.0));
+        v["work"]["cpu_s"] = serde_json::Value::Null;
+        v
+    };
+    let plain = without_cpu(run(&[]));
+    let named = without_cpu(run(&["--strategy", "dts"]));
     assert_eq!(plain, named);
     assert_eq!(u(&plain["evaluations"]), 20);
     assert!(plain.get("via").is_none() && plain.get("stages").is_none());
