@@ -25,7 +25,7 @@ use crate::config::{Config, DesignPoint, DesignSpace};
 use crate::constrained::{decode, feasibility_first, Decoded};
 use crate::error::HemoptError;
 use crate::models::{self, base, ModelKind};
-use crate::pareto::epsilon_violation;
+use crate::pareto::{epsilon_violation, Candidate};
 use crate::scenario::{Duty, Scenario};
 
 /// One evaluation of a plan, ready to run.
@@ -165,6 +165,14 @@ impl DutyDesign {
     /// both low-speed ratios at most `level`; ∞: the static travel alone).
     pub fn meets(&self, level: f64) -> bool {
         self.feasible && (!level.is_finite() || self.low_ratio() <= level)
+    }
+    /// It as a candidate of the three-duty front (run-up, idle, road ratios).
+    pub fn candidate(&self) -> Candidate {
+        Candidate {
+            ratios: self.ratios.clone(),
+            objectives: vec![self.runup_ratio, self.idle_ratio, self.road_ratio],
+            feasible: self.feasible,
+        }
     }
 }
 

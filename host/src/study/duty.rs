@@ -177,14 +177,7 @@ pub fn duty_study(
             termination: out.termination.as_str(),
         })
         .collect();
-    let cands: Vec<Candidate> = designs
-        .iter()
-        .map(|d| Candidate {
-            ratios: d.ratios.clone(),
-            objectives: vec![d.runup_ratio, d.idle_ratio, d.road_ratio],
-            feasible: d.feasible,
-        })
-        .collect();
+    let cands: Vec<Candidate> = designs.iter().map(DutyDesign::candidate).collect();
     let fr = front(&cands);
     let kn = knee(&cands, &fr);
     // The best run-up of all: the ε = ∞ sub-problem's optimum unless another

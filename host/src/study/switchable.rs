@@ -233,14 +233,7 @@ pub fn switchable_study(
         .unwrap_or_else(|| plan.baseline_design());
     let mut passive_designs: Vec<DutyDesign> = memo.seen.into_values().collect();
     passive_designs.sort_by(|a, b| crate::pareto::lexicographic(&a.ratios, &b.ratios));
-    let cands: Vec<Candidate> = passive_designs
-        .iter()
-        .map(|d| Candidate {
-            ratios: d.ratios.clone(),
-            objectives: vec![d.runup_ratio, d.idle_ratio, d.road_ratio],
-            feasible: d.feasible,
-        })
-        .collect();
+    let cands: Vec<Candidate> = passive_designs.iter().map(DutyDesign::candidate).collect();
     let passive_front = front(&cands);
     let runs = Runs {
         run_up: plan.run_up().clone(),
